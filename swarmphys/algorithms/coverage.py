@@ -1,0 +1,376 @@
+"""The coverage planner (Algorithm 1, 8.1): fence, shortest path and the next expansion.
+
+The planner works on *slots*: the places of the network. A push moves every robot on the
+path one slot forward, so slots persist while the robots in them change; what a slot has
+learned (which of its sides were tried and found blocked) is handed from the robot that
+leaves it to the one that arrives. That hand-over is what makes termination certain: a side
+tried once stays closed, so every cycle either adds a slot or closes a side for good.
+
+Incremental by default: only slots whose neighbourhood changed are re-examined, hop labels
+are repaired locally and open fence sides wait in a priority queue, so the work per placed
+robot does not grow with the swarm. `incremental=False` recomputes everything every cycle
+(the baseline the benchmarks compare against).
+"""
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+from collections import deque
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+import networkx as nx
+import numpy as np
+
+from ..snapshot import EdgeKind
+from .placement import (ApexDrive, BisectorDrive, Drive, RayDrive, RaysMeet,
+                        edge_drive_swarmphys, edge_drive_thesis)
+from .rips import angular_gaps, ccw_angle, uncovered_sides
+
+__all__ = ["EdgeItem", "GapItem", "Expansion", "Outcome", "CoveragePlanner", "RULES"]
+
+RULES = ("swarmphys", "thesis")
+_TWO_PI = 2.0 * math.pi
+# A lone-direction probe is not sent within this angle of a neighbour: the apex probes of the
+# two bounding edges have already looked there (their apex lies 60-90 deg off the edge).
+GAP_EXCLUSION = math.radians(80.0)
+FORGET_CYCLES = 10  # edges untouched this long are drawn as frozen (the forgetting factor, 8.1.4)
+
+
+@dataclass(frozen=True, order=True)
+class EdgeItem:
+    """Side `side` (+1 left of a->b, a < b) of the 1-simplex {a, b}: a fence side (F1)."""
+
+    a: int
+    b: int
+    side: int
+
+
+@dataclass(frozen=True, order=True)
+class GapItem:
+    """Direction m * 2 pi / N_a counter-clockwise from neighbour `ref` (or from a random start
+    when the node has no neighbour) out of node `node`: expansion from {i} in F0 (8.1.4)."""
+
+    node: int
+    ref: int
+    m: int
+
+
+Item = EdgeItem | GapItem
+
+
+@dataclass(frozen=True)
+class Expansion:
+    """One deployment the planner asks for: drive `drive`, then push along `path`."""
+
+    item: Item
+    path: tuple[int, ...]  # slots from a base station to the driver's slot
+    drive: Drive
+    keep: tuple[int, ...]  # slots whose links must hold during the drive
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """How a drive ended, as the robot's own sensors tell it."""
+
+    status: str  # "arrived", "wall", "robot", "sight" (a link was about to break) or "stuck"
+    room: bool  # the body left its start by at least a body length (room for a new robot)
+    wall_touches: tuple[float, ...] = ()  # touch-sensor bearings (driver frame) that hit a wall
+
+
+class CoveragePlanner:
+    """Chooses the next expansion from bearings, neighbour ids and touch events only."""
+
+    def __init__(self, rules: str = "swarmphys", directions: int = 8, seed: int = 1,
+                 incremental: bool = True) -> None:
+        if rules not in RULES:
+            raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
+        self.rules = rules
+        self.directions = int(directions)
+        self.incremental = incremental
+        self._rng = np.random.default_rng(seed)
+        self.b: dict[int, dict[int, float]] = {}  # slot -> {neighbour slot: bearing}
+        self.walls: dict[int, list[tuple[int, float]]] = {}  # slot -> (ref neighbour, offset)
+        self.changed: dict[int, int] = {}  # slot -> cycle of its last new view
+        self.bases: set[int] = set()
+        self.hop: dict[int, int] = {}
+        self.closed: set[Item] = set()
+        self._uncovered: dict[tuple[int, int], tuple[int, ...]] = {}
+        self._d0: dict[int, float] = {}
+        self._heap: list[tuple[int, int, int, Item]] = []
+        self._queued: set[Item] = set()
+        self._gap_dirty: set[int] = set()
+        self._seq = itertools.count()
+        self._ids = itertools.count(1)
+        self.cycle = 0
+        self.full_recomputes = 0
+
+    # -- network bookkeeping ---------------------------------------------------------------
+    def new_slot(self, base: bool = False) -> int:
+        sid = next(self._ids)
+        self.b[sid] = {}
+        self.walls[sid] = []
+        self.changed[sid] = self.cycle
+        self._d0[sid] = float(self._rng.uniform(0.0, _TWO_PI))
+        if base:
+            self.bases.add(sid)
+            self.hop[sid] = 0
+        self._gap_dirty.add(sid)
+        return sid
+
+    @property
+    def slots(self) -> Mapping[int, dict[int, float]]:
+        return self.b
+
+    def graph(self) -> nx.Graph:
+        g = nx.Graph()
+        g.add_nodes_from(self.b)
+        g.add_edges_from((a, c) for a, ns in self.b.items() for c in ns if a < c)
+        return g
+
+    def observe(self, views: Mapping[int, Mapping[int, float]]) -> None:
+        """New perceptions (slot -> {neighbour slot: bearing}) of every slot whose view changed.
+
+        A link stands only while both ends report it; slots not in `views` keep their old view.
+        """
+        b = self.b
+        removed, added = [], []
+        for s, view in views.items():
+            new = {n: float(x) for n, x in view.items() if n in b and n != s}
+            removed += [(s, n) for n in b[s].keys() - new.keys()]
+            added += [(s, n) for n in new.keys() - b[s].keys()]
+            b[s] = new
+            self.changed[s] = self.cycle
+        for s, n in removed:
+            if n not in views:
+                b[n].pop(s, None)
+        for s in views:
+            for n in [n for n in b[s] if s not in b[n]]:
+                del b[s][n]  # the other end did not confirm the link
+                removed.append((s, n))
+        added = [(s, n) for s, n in added if n in b[s]]
+        self._repair_hops(removed, added, views.keys())
+        touched = set(views)
+        for s in views:
+            touched.update(b[s])
+        self._gap_dirty.update(touched)
+        if self.incremental:
+            for s, n in removed:
+                self._uncovered.pop((min(s, n), max(s, n)), None)
+            for s in views:
+                for n in b[s]:
+                    self._classify(s, n)
+
+    def record_walls(self, slot: int, touch_bearings: Iterable[float]) -> None:
+        """Remember wall touches of the robot in `slot`, relative to a neighbour, so the robot
+        that takes the slot over next inherits them (thesis obstacle rule, 8.1.2)."""
+        bs = self.b[slot]
+        if not bs:
+            return
+        ref = min(bs)
+        self.walls[slot] += [(ref, t - bs[ref]) for t in touch_bearings]
+
+    def _wall_dirs(self, slot: int) -> list[float]:
+        bs = self.b[slot]
+        return [bs[r] + off for r, off in self.walls[slot] if r in bs]
+
+    # -- hop labels (shortest path from the nearest base, 8.1.4) ---------------------------
+    def _repair_hops(self, removed: list, added: list, changed: Iterable[int]) -> None:
+        if not self.incremental:
+            return
+        hop = self.hop
+        if any(a in hop and c in hop and abs(hop[a] - hop[c]) == 1 for a, c in removed):
+            self._bfs_hops()
+            return
+        seeds = [s for s in changed if s not in hop] + [x for e in added for x in e]
+        for s in seeds:
+            if s not in hop:
+                known = [hop[n] for n in self.b[s] if n in hop]
+                if known:
+                    hop[s] = min(known) + 1
+        queue = deque(s for s in seeds if s in hop)
+        while queue:
+            s = queue.popleft()
+            for n in self.b[s]:
+                if hop.get(n, math.inf) > hop[s] + 1:
+                    hop[n] = hop[s] + 1
+                    queue.append(n)
+
+    def _bfs_hops(self) -> None:
+        self.full_recomputes += 1
+        lengths = nx.multi_source_dijkstra_path_length(self.graph(), self.bases) if self.bases else {}
+        self.hop = {s: int(d) for s, d in lengths.items()}
+
+    def _parent(self, s: int) -> int:
+        h = self.hop[s]
+        return min(n for n in self.b[s] if self.hop.get(n) == h - 1)
+
+    def path_to(self, s: int) -> tuple[int, ...]:
+        """Shortest path (in hops) from the nearest base station to slot s."""
+        path = [s]
+        while self.hop[path[-1]] > 0:
+            path.append(self._parent(path[-1]))
+        return tuple(reversed(path))
+
+    # -- fence classification (8.1.2) ------------------------------------------------------
+    def _classify(self, s: int, n: int) -> None:
+        a, c = (s, n) if s < n else (n, s)
+        unc = tuple(uncovered_sides(self.b, a, c))
+        self._uncovered[(a, c)] = unc
+        for side in unc:
+            item = EdgeItem(a, c, side)
+            if item in self.closed or item in self._queued:
+                continue
+            if self.rules == "thesis" and self._thesis_obstacle(a, c, side):
+                self.closed.add(item)
+                continue
+            self._push(item)
+
+    def _thesis_obstacle(self, a: int, c: int, side: int) -> bool:
+        """An edge both of whose robots touched a wall on the same side is an obstacle edge."""
+        ba, bc = self.b[a], self.b[c]
+
+        def touched(node: int, other_bearing: float, want: int) -> bool:
+            return any((1 if ccw_angle(other_bearing, d) < math.pi else -1) == want
+                       for d in self._wall_dirs(node))
+        return touched(a, ba[c], side) and touched(c, bc[a], -side)
+
+    def _driver(self, item: Item) -> int:
+        if isinstance(item, GapItem):
+            return item.node
+        return min((item.a, item.b), key=lambda s: (self.hop.get(s, math.inf), s))
+
+    def _push(self, item: Item, kind: int = 0) -> None:
+        d = self._driver(item)
+        if d not in self.hop:
+            return
+        heapq.heappush(self._heap, (self.hop[d], kind, next(self._seq), item))
+        self._queued.add(item)
+
+    def _full_recompute(self) -> None:
+        """Baseline: rebuild hops, fence and queue from scratch (cost grows with the swarm)."""
+        self._bfs_hops()
+        self._heap.clear()
+        self._queued.clear()
+        self._uncovered.clear()
+        for a, ns in self.b.items():
+            for c in ns:
+                if a < c:
+                    self._classify(a, c)
+        self._gap_dirty = set(self.b)
+
+    # -- gaps: expansion from {i} in F0 -----------------------------------------------------
+    def _gap_items(self, node: int) -> list[GapItem]:
+        step = _TWO_PI / self.directions
+        out = []
+        for gap in angular_gaps(self.b, node):
+            if gap.start is None:
+                out += [GapItem(node, -1, m) for m in range(self.directions)]
+                continue
+            m = 1
+            while m * step < gap.width - GAP_EXCLUSION:
+                if m * step > GAP_EXCLUSION:
+                    out.append(GapItem(node, gap.start, m))
+                m += 1
+        return out
+
+    def _gap_bearing(self, item: GapItem) -> float:
+        step = _TWO_PI / self.directions
+        if item.ref < 0:
+            return self._d0[item.node] + item.m * step
+        return self.b[item.node][item.ref] + item.m * step
+
+    def _refill_gaps(self) -> None:
+        for node in sorted(self._gap_dirty):
+            if node in self.slots:
+                for item in self._gap_items(node):
+                    if item not in self.closed and item not in self._queued:
+                        self._push(item, kind=1)
+        self._gap_dirty.clear()
+
+    # -- choosing the next expansion --------------------------------------------------------
+    def _still_open(self, item: Item) -> bool:
+        if item in self.closed:
+            return False
+        if isinstance(item, EdgeItem):
+            if item.b not in self.b[item.a]:
+                return False
+            return item.side in uncovered_sides(self.b, item.a, item.b)
+        if item.node not in self.slots:
+            return False
+        return item in self._gap_items(item.node)
+
+    def next_expansion(self) -> Expansion | None:
+        """The open fence item nearest a base station (ties: first found), or None when the
+        fence is empty: coverage is complete by the algorithm's own verdict."""
+        self.cycle += 1
+        if not self.incremental:
+            self._full_recompute()
+        for attempt in range(2):
+            while self._heap:
+                key, kind, _, item = heapq.heappop(self._heap)
+                self._queued.discard(item)
+                if not self._still_open(item):
+                    continue
+                d = self._driver(item)
+                if d not in self.hop:
+                    continue
+                if self.hop[d] != key:
+                    self._push(item, kind)
+                    continue
+                return self._expansion(item, d)
+            if attempt == 0:
+                self._refill_gaps()
+        return None
+
+    def _expansion(self, item: Item, driver: int) -> Expansion:
+        b = self.b
+        if isinstance(item, GapItem):
+            drive: Drive = RayDrive(item.node, self._gap_bearing(item))
+            keep: tuple[int, ...] = (item.node,)
+        else:
+            rule = edge_drive_swarmphys if self.rules == "swarmphys" else edge_drive_thesis
+            drive = rule(b, item.a, item.b, item.side)
+            if isinstance(drive, BisectorDrive):
+                keep = (drive.i, drive.j, drive.k)
+            else:
+                keep = (item.a, item.b)
+        return Expansion(item, self.path_to(driver), drive, keep)
+
+    def accepts(self, outcome: Outcome) -> bool:
+        """Does the drive's end become a new slot? (swarmphys: only a drive that was not stopped
+        by a wall or a robot; thesis: wherever the body stopped, if there is room, 7.4)."""
+        if not outcome.room:
+            return False
+        if self.rules == "thesis":
+            return True
+        return outcome.status in ("arrived", "sight")
+
+    def close(self, item: Item) -> None:
+        """A tried item stays closed for good (the termination guarantee)."""
+        self.closed.add(item)
+
+    # -- what the renderer shows ------------------------------------------------------------
+    def edge_kinds(self) -> dict[tuple[int, int], int]:
+        """Kind of every edge: fence (open side), obstacle (closed side), frozen or normal."""
+        out = {}
+        for a, ns in self.b.items():
+            for c in ns:
+                if a >= c:
+                    continue
+                unc = self._uncovered.get((a, c))
+                if unc is None:
+                    unc = tuple(uncovered_sides(self.b, a, c))
+                if any(EdgeItem(a, c, x) not in self.closed for x in unc):
+                    out[(a, c)] = EdgeKind.FENCE
+                elif unc:
+                    out[(a, c)] = EdgeKind.OBSTACLE
+                elif self.cycle - max(self.changed[a], self.changed[c]) > FORGET_CYCLES:
+                    out[(a, c)] = EdgeKind.FROZEN
+                else:
+                    out[(a, c)] = EdgeKind.NORMAL
+        return out
+
+    def open_items(self) -> int:
+        return len(self._queued)

@@ -1,0 +1,276 @@
+"""Draw one :class:`~swarmphys.snapshot.Snapshot` of a run the way the thesis figures do.
+
+The renderer only *reads* the scenario and the snapshot.  Everything that does not change
+between frames (the floor plan, the free-space mask of the visibility layer, the fonts) is
+prepared once in the constructor, so a frame costs one background copy, one alpha blend
+of the visibility layer and a few draw calls per robot and per edge.
+
+pygame is imported lazily (see :mod:`swarmphys.render._pg`).
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+
+from ..scenario import Point, Scenario
+from ..snapshot import EdgeKind, Snapshot
+from ._pg import even, pygame_module
+
+__all__ = ["FrameRenderer", "COLORS", "EDGE_COLORS"]
+
+RGB = tuple[int, int, int]
+
+COLORS: dict[str, Any] = {
+    "background": (255, 255, 255),
+    "wall": (40, 40, 40),
+    "obstacle_fill": (215, 215, 215),
+    "visibility": (255, 236, 140, 90),  # pale yellow, low alpha (RGBA)
+    "body": (70, 70, 70),
+    "tick": (250, 250, 250),
+    "base": (0, 200, 230),  # cyan
+    "just_placed": (230, 0, 230),  # magenta
+    "moving": (255, 140, 0),  # orange
+    "failed": (120, 120, 120),  # grey X
+    "caption_bg": (242, 242, 242),
+    "caption_line": (180, 180, 180),
+    "caption_text": (20, 20, 20),
+}
+
+EDGE_COLORS: dict[int, RGB] = {
+    EdgeKind.NORMAL: (0, 0, 0),
+    EdgeKind.FENCE: (230, 0, 0),
+    EdgeKind.OBSTACLE: (0, 60, 235),
+    EdgeKind.FROZEN: (0, 170, 0),
+}
+# Draw order: the informative kinds on top of the plain ones.
+_EDGE_ORDER = (EdgeKind.NORMAL, EdgeKind.FROZEN, EdgeKind.OBSTACLE, EdgeKind.FENCE)
+
+
+def _scenario_points(scn: Scenario) -> list[Point]:
+    pts: list[Point] = list(scn.boundary)
+    for poly in (*scn.obstacles, *scn.barriers):
+        pts.extend(poly)
+    pts.extend(scn.base_stations)
+    return pts
+
+
+class FrameRenderer:
+    """Turns snapshots of one scenario into pygame surfaces of a fixed size.
+
+    ``size`` is rounded down to even numbers (libx264 needs even frame sizes).  The
+    scenario's bounding box (boundary, obstacles, barriers, base stations) is fitted below
+    a caption strip with a margin, keeping the aspect ratio, y axis pointing up.
+    """
+
+    def __init__(self, scn: Scenario, size: tuple[int, int] = (960, 720), *, margin: int | None = None) -> None:
+        pg = pygame_module()
+        self.scn = scn
+        w, h = even(size[0], 16), even(size[1], 16)
+        self.size: tuple[int, int] = (w, h)
+
+        # Caption strip and fonts.
+        font_px = max(12, round(min(h / 30, w / 40)))
+        self._font = pg.font.Font(None, font_px)
+        self.caption_height = self._font.get_linesize() + 8
+
+        # World -> screen transform fitting the bounding box.
+        self.margin = margin if margin is not None else max(6, round(0.03 * min(w, h)))
+        pts = np.asarray(_scenario_points(scn), dtype=float).reshape(-1, 2)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        span = np.maximum(hi - lo, 1e-9)
+        avail_w = max(1, w - 2 * self.margin)
+        avail_h = max(1, h - self.caption_height - 2 * self.margin)
+        self.scale = float(min(avail_w / span[0], avail_h / span[1]))  # pixels per metre
+        cx, cy = (lo + hi) / 2.0
+        self._sx0 = w / 2.0 - cx * self.scale  # screen x = sx0 + x * scale
+        self._sy0 = self.caption_height + self.margin + avail_h / 2.0 + cy * self.scale  # screen y = sy0 - y*scale
+
+        # Line widths (pixels).
+        self.wall_width = max(2, round(min(w, h) / 240))
+        self.edge_width = 1 if min(w, h) < 600 else 2
+
+        # Static layers.
+        self._walls = [(self.world_to_screen(*a), self.world_to_screen(*b)) for a, b in scn.walls()]
+        self._wall_vertices = sorted({p for seg in self._walls for p in seg})
+        self._background = pg.Surface((w, h))
+        self._background.fill(COLORS["background"])
+        for poly in scn.obstacles:
+            spoly = [self.world_to_screen(*p) for p in poly]
+            if len(spoly) >= 3:
+                pg.draw.polygon(self._background, COLORS["obstacle_fill"], spoly)
+        # Free-space mask: visibility disks are clipped to the inside of the boundary minus
+        # the obstacles (multiplied into the alpha channel once per frame).
+        self._free_mask = pg.Surface((w, h), pg.SRCALPHA)
+        self._free_mask.fill((255, 255, 255, 0))
+        if len(scn.boundary) >= 3:
+            pg.draw.polygon(self._free_mask, (255, 255, 255, 255), [self.world_to_screen(*p) for p in scn.boundary])
+            for poly in scn.obstacles:
+                if len(poly) >= 3:
+                    pg.draw.polygon(self._free_mask, (255, 255, 255, 0), [self.world_to_screen(*p) for p in poly])
+        else:
+            self._free_mask.fill((255, 255, 255, 255))
+        self._vis_layer = pg.Surface((w, h), pg.SRCALPHA)
+        self._base_markers = [self.world_to_screen(*p) for p in scn.base_stations]
+
+    # ------------------------------------------------------------------ geometry
+
+    def world_to_screen(self, x: float, y: float) -> tuple[int, int]:
+        """Pixel (column, row) of the world point (x, y)."""
+        return (int(round(self._sx0 + x * self.scale)), int(round(self._sy0 - y * self.scale)))
+
+    def world_to_screen_array(self, points: np.ndarray | Sequence[Point]) -> np.ndarray:
+        """Vectorised :meth:`world_to_screen`: (n, 2) world -> (n, 2) int pixels."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        out = np.empty(p.shape, dtype=np.int64)
+        out[:, 0] = np.rint(self._sx0 + p[:, 0] * self.scale)
+        out[:, 1] = np.rint(self._sy0 - p[:, 1] * self.scale)
+        return out
+
+    def length_to_pixels(self, length: float) -> float:
+        return float(length) * self.scale
+
+    # ------------------------------------------------------------------ drawing
+
+    def render(self, snapshot: Snapshot) -> Any:
+        """A new ``pygame.Surface`` of :attr:`size` showing ``snapshot``."""
+        pg = pygame_module()
+        surf = self._background.copy()
+        snap = snapshot
+        n = int(len(snap.ids))
+        pos = np.asarray(snap.positions, dtype=float).reshape(-1, 2)
+        spos = self.world_to_screen_array(pos)
+        alive = np.asarray(snap.alive, dtype=bool).reshape(-1)
+        alive_idx = np.flatnonzero(alive)
+
+        # 1. visibility disks: one alpha layer, clipped to free space, blended once.
+        rv = int(round(self.length_to_pixels(snap.visibility)))
+        if rv >= 1 and alive_idx.size:
+            layer = self._vis_layer
+            layer.fill((0, 0, 0, 0))
+            col = COLORS["visibility"]
+            circle = pg.draw.circle
+            for x, y in spos[alive_idx].tolist():
+                circle(layer, col, (x, y), rv)
+            layer.blit(self._free_mask, (0, 0), special_flags=pg.BLEND_RGBA_MULT)
+            surf.blit(layer, (0, 0))
+
+        # 2. walls (thick dark lines, obstacle outlines included) and base-station markers.
+        self._draw_walls(surf)
+        body_r = max(2, int(round(self.length_to_pixels(snap.radius))))
+        for p in self._base_markers:
+            pg.draw.circle(surf, COLORS["base"], p, body_r + 3, 1)
+
+        # 3. network edges by kind.
+        edges = np.asarray(snap.edges, dtype=np.int64).reshape(-1, 2)
+        kinds = np.asarray(snap.edge_kinds, dtype=np.int64).reshape(-1)
+        if edges.size and n:
+            ok = (edges >= 0).all(axis=1) & (edges < n).all(axis=1)
+            for kind in _EDGE_ORDER + tuple(k for k in np.unique(kinds).tolist() if k not in EDGE_COLORS):
+                sel = ok & (kinds == kind)
+                if not sel.any():
+                    continue
+                color = EDGE_COLORS.get(kind, (128, 128, 128))
+                a = spos[edges[sel, 0]].tolist()
+                b = spos[edges[sel, 1]].tolist()
+                line = pg.draw.line
+                for p, q in zip(a, b):
+                    line(surf, color, p, q, self.edge_width)
+
+        # 4. robot bodies at true size.
+        if n:
+            self._draw_robots(surf, snap, spos, alive, body_r)
+
+        # 5. caption strip.
+        self._draw_caption(surf, snap, int(alive_idx.size), n)
+        return surf
+
+    def _draw_walls(self, surf: Any) -> None:
+        pg = pygame_module()
+        col, wdt = COLORS["wall"], self.wall_width
+        for a, b in self._walls:
+            pg.draw.line(surf, col, a, b, wdt)
+        if wdt >= 3:  # round the joints so corners do not show notches
+            for p in self._wall_vertices:
+                pg.draw.circle(surf, col, p, wdt // 2)
+
+    def _draw_robots(self, surf: Any, snap: Snapshot, spos: np.ndarray, alive: np.ndarray, r: int) -> None:
+        pg = pygame_module()
+        n = len(spos)
+        ids = np.asarray(snap.ids).reshape(-1)
+        base = np.asarray(snap.base, dtype=bool).reshape(-1) & alive
+        moving = np.asarray(snap.moving, dtype=bool).reshape(-1) & alive & ~base
+        just = (ids == snap.just_placed) & alive if snap.just_placed >= 0 else np.zeros(n, dtype=bool)
+        moving &= ~just
+        plain = alive & ~base & ~moving & ~just
+        angles = np.asarray(snap.angles, dtype=float).reshape(-1)
+        ticks = r >= 4
+        tick_w = max(1, r // 5)
+        circle, line = pg.draw.circle, pg.draw.line
+
+        def bodies(mask: np.ndarray, color: RGB) -> None:
+            idx = np.flatnonzero(mask)
+            if not idx.size:
+                return
+            pts = spos[idx].tolist()
+            for x, y in pts:
+                circle(surf, color, (x, y), r)
+            if ticks:
+                a = angles[idx]
+                c, s = np.cos(a), -np.sin(a)  # screen y points down
+                p0 = spos[idx] + np.stack([c, s], axis=1) * (0.4 * r)
+                p1 = spos[idx] + np.stack([c, s], axis=1) * (0.95 * r)
+                for u, v in zip(np.rint(p0).tolist(), np.rint(p1).tolist()):
+                    line(surf, COLORS["tick"], u, v, tick_w)
+
+        bodies(plain, COLORS["body"])
+        bodies(moving, COLORS["moving"])
+        bodies(base, COLORS["base"])
+        bodies(just, COLORS["just_placed"])
+
+        dead = np.flatnonzero(~alive)
+        if dead.size:
+            d = max(3, int(round(r * 0.8)))
+            wdt = max(2, r // 3)
+            col = COLORS["failed"]
+            for x, y in spos[dead].tolist():
+                line(surf, col, (x - d, y - d), (x + d, y + d), wdt)
+                line(surf, col, (x - d, y + d), (x + d, y - d), wdt)
+
+    def caption_text(self, snap: Snapshot, n_alive: int | None = None, n: int | None = None) -> str:
+        """The caption line of ``snap``: name, step, cycle, robots alive, coverage, caption."""
+        if n is None:
+            n = int(len(snap.ids))
+        if n_alive is None:
+            n_alive = int(np.count_nonzero(snap.alive))
+        parts = [
+            self.scn.name,
+            f"step {snap.step}",
+            f"cycle {snap.cycle}",
+            f"t {snap.time:.1f} s",
+            f"robots {n_alive}" + (f"/{n}" if n_alive != n else ""),
+        ]
+        try:
+            cov = float(snap.coverage)
+        except (TypeError, ValueError):
+            cov = math.nan
+        if not math.isnan(cov):
+            parts.append(f"coverage {100.0 * cov:.1f}%")
+        if snap.caption:
+            parts.append(str(snap.caption))
+        return "   ".join(parts)
+
+    def _draw_caption(self, surf: Any, snap: Snapshot, n_alive: int, n: int) -> None:
+        pg = pygame_module()
+        w = self.size[0]
+        ch = self.caption_height
+        pg.draw.rect(surf, COLORS["caption_bg"], (0, 0, w, ch))
+        pg.draw.line(surf, COLORS["caption_line"], (0, ch - 1), (w, ch - 1), 1)
+        text = self._font.render(self.caption_text(snap, n_alive, n), True, COLORS["caption_text"], COLORS["caption_bg"])
+        surf.blit(text, (6, (ch - text.get_height()) // 2 + 1), area=pg.Rect(0, 0, w - 12, ch))
+
+    def render_many(self, snapshots: Iterable[Snapshot]) -> Iterable[Any]:
+        """Lazily render a sequence of snapshots."""
+        for s in snapshots:
+            yield self.render(s)

@@ -1,0 +1,452 @@
+"""Scenario files: the floor plan, the robot model and the run parameters (formats.md).
+
+A scenario is loaded from TOML, validated up front and returned as frozen dataclasses.
+Every rule broken raises :class:`ScenarioError` naming the file, the key and the problem.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+import numbers
+import re
+import tomllib
+from dataclasses import dataclass, field, replace
+from importlib import resources
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import shapely
+from shapely.geometry import LineString, Polygon
+from shapely.geometry import Point as ShPoint
+from shapely.ops import unary_union
+
+__all__ = [
+    "Point",
+    "RobotSpec",
+    "CoverageParams",
+    "EventSpec",
+    "DispatchParams",
+    "Scenario",
+    "ScenarioError",
+    "load_scenario",
+    "validate",
+    "bundled_scenarios",
+    "DEFAULT_SCENARIO",
+]
+
+Point = tuple[float, float]
+
+DEFAULT_SCENARIO = "rect-25x20"
+
+
+class ScenarioError(ValueError):
+    """A scenario file that breaks a rule of formats.md: names the file, the key and the problem."""
+
+    def __init__(self, file: str, key: str, problem: str) -> None:
+        self.file, self.key, self.problem = file, key, problem
+        super().__init__(f"{file}: {key}: {problem}")
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    radius: float  # R, body radius (phi = 2R)
+    visibility: float  # r_v, camera / communication range
+
+
+@dataclass(frozen=True)
+class CoverageParams:
+    rules: str = "swarmphys"  # "swarmphys" (improved, default) or "thesis"
+    seed: int = 1
+    max_robots: int = 5000
+    p_rim: float = 0.8  # 8.1.3
+    p_failure: float = 0.0  # 8.1.4
+    placement_noise: float = 0.0  # r_p (8.2)
+    touch_sensors: int = 8  # N_s
+    directions: int = 8  # N_a
+
+
+@dataclass(frozen=True)
+class EventSpec:
+    at: Point  # mu_E
+    lam: float = 1.0  # "lambda" in the file: A_E = lambda I
+    threshold: float = 0.001  # F_E
+
+
+@dataclass(frozen=True)
+class DispatchParams:
+    max_robots: int = 6  # M
+    k: float = 0.5  # 8.3.1
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    boundary: tuple[Point, ...]  # closed simple polygon, last vertex joins the first (not repeated)
+    base_stations: tuple[Point, ...]
+    robot: RobotSpec
+    description: str = ""
+    obstacles: tuple[tuple[Point, ...], ...] = ()
+    barriers: tuple[tuple[Point, ...], ...] = ()  # open polylines
+    coverage: CoverageParams = field(default_factory=CoverageParams)
+    events: tuple[EventSpec, ...] = ()
+    dispatch: DispatchParams = field(default_factory=DispatchParams)
+    source: str = "<memory>"  # the file it came from, for messages
+
+    def walls(self) -> list[tuple[Point, Point]]:
+        """Every wall segment: boundary edges, obstacle edges, barrier segments (in that order)."""
+        segs: list[tuple[Point, Point]] = []
+        for poly in (self.boundary, *self.obstacles):
+            n = len(poly)
+            segs.extend((poly[k], poly[(k + 1) % n]) for k in range(n))
+        for line in self.barriers:
+            segs.extend(zip(line[:-1], line[1:]))
+        return segs
+
+    def with_overrides(self, **overrides: Any) -> "Scenario":
+        """A copy with command-line style overrides: radius, visibility, seed, max_robots, rules, ..."""
+        robot_keys = {"radius", "visibility"}
+        robot = replace(self.robot, **{k: v for k, v in overrides.items() if k in robot_keys and v is not None})
+        cov_keys = set(CoverageParams.__dataclass_fields__)
+        cov = replace(self.coverage, **{k: v for k, v in overrides.items() if k in cov_keys and v is not None})
+        unknown = set(overrides) - robot_keys - cov_keys
+        if unknown:
+            raise TypeError(f"unknown override(s): {sorted(unknown)}")
+        return validate(replace(self, robot=robot, coverage=cov))
+
+
+# --------------------------------------------------------------------------- finding files
+
+_NOT_FOUND = "no such file or bundled scenario (see `swarmphys scenarios`)"
+_NAME_RE = re.compile(r"[A-Za-z0-9._-]+")
+_RULES = ("swarmphys", "thesis")
+
+
+def bundled_scenarios() -> dict[str, Path]:
+    """Name -> path of every scenario that ships inside the package (sorted by name)."""
+    folder = resources.files("swarmphys.scenarios")
+    found = {
+        entry.name[: -len(".toml")]: Path(str(entry))
+        for entry in folder.iterdir()
+        if entry.name.endswith(".toml") and entry.is_file()
+    }
+    return dict(sorted(found.items()))
+
+
+def _resolve(source: str | Path) -> Path:
+    """A path to an existing file, or the bundled scenario of that name."""
+    path = Path(source)
+    if path.is_file():
+        return path
+    if isinstance(source, str):
+        bundled = bundled_scenarios().get(source)
+        if bundled is not None:
+            return bundled
+    raise ScenarioError(str(source), "file", _NOT_FOUND)
+
+
+def _read_toml(path: Path) -> dict[str, Any]:
+    file = str(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except OSError as exc:
+        raise ScenarioError(file, "file", f"cannot read it: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(file, "toml", f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(file, "toml", str(exc)) from None
+
+
+# --------------------------------------------------------------------------- small checks
+
+def _show(value: Any) -> str:
+    """A value as the message quotes it: TOML-like, short."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, Mapping):
+        return "a table"
+    text = repr(list(value)) if isinstance(value, tuple) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _fmt(p: Point) -> str:
+    return f"({p[0]:g}, {p[1]:g})"
+
+
+def _join(prefix: str, key: str) -> str:
+    return f"{prefix}.{key}" if prefix else key
+
+
+def _is_real(value: Any) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _number(file: str, key: str, value: Any) -> float:
+    """A finite real number (not a bool, not a string)."""
+    if not _is_real(value):
+        raise ScenarioError(file, key, f"expected a number, got {_show(value)}")
+    if not math.isfinite(value):
+        raise ScenarioError(file, key, f"expected a finite number, got {_show(value)}")
+    return float(value)
+
+
+def _in_range(file: str, key: str, value: Any, lo: float, hi: float = math.inf,
+              open_lo: bool = False, open_hi: bool = False) -> float:
+    """A number within [lo, hi]; open_lo / open_hi exclude the ends."""
+    x = _number(file, key, value)
+    if (x > lo if open_lo else x >= lo) and (x < hi if open_hi else x <= hi):
+        return x
+    if hi == math.inf:
+        need = f"greater than {lo:g}" if open_lo else f"at least {lo:g}"
+    else:
+        need = f"{'strictly ' if open_lo else ''}between {lo:g} and {hi:g}"
+    raise ScenarioError(file, key, f"must be {need}, got {x:g}")
+
+
+def _integer(file: str, key: str, value: Any, minimum: int) -> int:
+    if not isinstance(value, numbers.Integral) or isinstance(value, bool):
+        raise ScenarioError(file, key, f"expected an integer, got {_show(value)}")
+    if value < minimum:
+        raise ScenarioError(file, key, f"must be at least {minimum}, got {value}")
+    return int(value)
+
+
+def _as_point(file: str, key: str, value: Any) -> Point:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise ScenarioError(file, key, f"expected a point [x, y], got {_show(value)}")
+    return (_number(file, f"{key}[0]", value[0]), _number(file, f"{key}[1]", value[1]))
+
+
+def _as_list(file: str, key: str, value: Any, what: str) -> list[Any]:
+    if not isinstance(value, (list, tuple)):
+        raise ScenarioError(file, key, f"expected {what}, got {_show(value)}")
+    return list(value)
+
+
+def _as_points(file: str, key: str, value: Any) -> tuple[Point, ...]:
+    items = _as_list(file, key, value, "a list of points [[x, y], ...]")
+    return tuple(_as_point(file, f"{key}[{i}]", p) for i, p in enumerate(items))
+
+
+def _as_closed(file: str, key: str, value: Any) -> tuple[Point, ...]:
+    """Polygon vertices; a last vertex that repeats the first is dropped."""
+    pts = _as_points(file, key, value)
+    return pts[:-1] if len(pts) > 1 and pts[0] == pts[-1] else pts
+
+
+# --------------------------------------------------------------------------- parsing
+
+_TOP_KEYS = ("name", "description", "boundary", "obstacles", "barriers", "base_stations",
+             "robot", "coverage", "events", "dispatch")
+_TOP_REQUIRED = ("name", "boundary", "base_stations", "robot")
+_ROBOT_KEYS = ("radius", "visibility")
+_COVERAGE_KEYS = tuple(CoverageParams.__dataclass_fields__)
+_EVENT_KEYS = ("at", "lambda", "threshold")
+_DISPATCH_KEYS = tuple(DispatchParams.__dataclass_fields__)
+_FLOAT_KEYS = {"radius", "visibility", "p_rim", "p_failure", "placement_noise", "lambda", "threshold", "k"}
+
+
+def _check_keys(file: str, table: Mapping[str, Any], allowed: Iterable[str],
+                required: Iterable[str], prefix: str = "") -> None:
+    allowed = tuple(allowed)
+    for key in table:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, allowed, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise ScenarioError(file, _join(prefix, key), f"unknown key{hint}")
+    for key in required:
+        if key not in table:
+            raise ScenarioError(file, _join(prefix, key), "missing required key")
+
+
+def _table(file: str, key: str, value: Any, allowed: Iterable[str],
+           required: Iterable[str] = ()) -> dict[str, Any]:
+    """A TOML table with only allowed keys; float-typed values converted to float."""
+    if not isinstance(value, Mapping):
+        raise ScenarioError(file, key, f"expected a table, got {_show(value)}")
+    _check_keys(file, value, allowed, required, key)
+    # Values that are not numbers pass through untouched: validate() names the problem.
+    return {k: float(v) if k in _FLOAT_KEYS and _is_real(v) else v for k, v in value.items()}
+
+
+def _events(file: str, value: Any) -> tuple[EventSpec, ...]:
+    items = _as_list(file, "events", value, "an array of tables [[events]]")
+    events = []
+    for i, item in enumerate(items):
+        key = f"events[{i}]"
+        t = _table(file, key, item, _EVENT_KEYS, ("at",))
+        at = _as_point(file, f"{key}.at", t.pop("at"))
+        events.append(EventSpec(at=at, **{"lam" if k == "lambda" else k: v for k, v in t.items()}))
+    return tuple(events)
+
+
+def _build(data: Mapping[str, Any], file: str) -> Scenario:
+    """The Scenario a parsed TOML document describes (structure and types only)."""
+    _check_keys(file, data, _TOP_KEYS, _TOP_REQUIRED)
+    robot = _table(file, "robot", data["robot"], _ROBOT_KEYS, _ROBOT_KEYS)
+    coverage = _table(file, "coverage", data.get("coverage", {}), _COVERAGE_KEYS)
+    dispatch = _table(file, "dispatch", data.get("dispatch", {}), _DISPATCH_KEYS)
+    obstacles = _as_list(file, "obstacles", data.get("obstacles", []), "a list of polygons")
+    barriers = _as_list(file, "barriers", data.get("barriers", []), "a list of polylines")
+    return Scenario(
+        name=data["name"],
+        description=data.get("description", ""),
+        boundary=_as_closed(file, "boundary", data["boundary"]),
+        base_stations=_as_points(file, "base_stations", data["base_stations"]),
+        robot=RobotSpec(**robot),
+        obstacles=tuple(_as_closed(file, f"obstacles[{k}]", o) for k, o in enumerate(obstacles)),
+        barriers=tuple(_as_points(file, f"barriers[{k}]", b) for k, b in enumerate(barriers)),
+        coverage=CoverageParams(**coverage),
+        events=_events(file, data.get("events", [])),
+        dispatch=DispatchParams(**dispatch),
+        source=file,
+    )
+
+
+def load_scenario(source: str | Path, **overrides: Any) -> Scenario:
+    """Load a scenario from a TOML path or a bundled name, validate it, apply overrides.
+
+    Overrides set to None are ignored (unset command-line options); see Scenario.with_overrides.
+    """
+    path = _resolve(source)
+    scn = validate(_build(_read_toml(path), str(path)))
+    given = {k: v for k, v in overrides.items() if v is not None}
+    if not given:
+        return scn
+    try:
+        return scn.with_overrides(**given)
+    except ScenarioError as err:
+        shown = ", ".join(f"{k}={v!r}" for k, v in given.items())
+        raise ScenarioError(err.file, err.key, f"{err.problem} (with override {shown})") from None
+
+
+# --------------------------------------------------------------------------- validation
+
+def _check_name(file: str, name: Any, description: Any) -> None:
+    if not isinstance(name, str):
+        raise ScenarioError(file, "name", f"expected a string, got {_show(name)}")
+    if not _NAME_RE.fullmatch(name):
+        problem = "must not be empty" if not name else (
+            f"may contain only letters, digits, '.', '_' and '-' (it names output files), got {name!r}")
+        raise ScenarioError(file, "name", problem)
+    if not isinstance(description, str):
+        raise ScenarioError(file, "description", f"expected a string, got {_show(description)}")
+
+
+def _check_robot(file: str, robot: RobotSpec) -> None:
+    r = _in_range(file, "robot.radius", robot.radius, 0.0, open_lo=True)
+    v = _number(file, "robot.visibility", robot.visibility)
+    if v <= 2 * r:
+        raise ScenarioError(file, "robot.visibility",
+                            f"must be greater than 2*radius (2*{r:g} = {2 * r:g}), got {v:g}")
+
+
+def _check_coverage(file: str, cov: CoverageParams) -> None:
+    if cov.rules not in _RULES:
+        raise ScenarioError(file, "coverage.rules", f"expected 'swarmphys' or 'thesis', got {_show(cov.rules)}")
+    _integer(file, "coverage.seed", cov.seed, 0)
+    _integer(file, "coverage.max_robots", cov.max_robots, 1)
+    _in_range(file, "coverage.p_rim", cov.p_rim, 0.0, 1.0)
+    _in_range(file, "coverage.p_failure", cov.p_failure, 0.0, 1.0)
+    _in_range(file, "coverage.placement_noise", cov.placement_noise, 0.0)
+    _integer(file, "coverage.touch_sensors", cov.touch_sensors, 1)
+    _integer(file, "coverage.directions", cov.directions, 4)
+
+
+def _check_events(file: str, events: tuple[EventSpec, ...], dispatch: DispatchParams) -> None:
+    for i, ev in enumerate(events):
+        _as_point(file, f"events[{i}].at", ev.at)
+        _in_range(file, f"events[{i}].lambda", ev.lam, 0.0, open_lo=True)
+        _in_range(file, f"events[{i}].threshold", ev.threshold, 0.0, open_lo=True)
+    _integer(file, "dispatch.max_robots", dispatch.max_robots, 1)
+    _in_range(file, "dispatch.k", dispatch.k, 0.0, 1.0, open_lo=True, open_hi=True)
+
+
+def _polygon(file: str, key: str, vertices: Any) -> Polygon:
+    """A simple polygon with at least 3 distinct vertices, none repeated in a row."""
+    pts = _as_points(file, key, vertices)
+    if len(set(pts)) < 3:
+        raise ScenarioError(file, key, f"needs at least 3 distinct vertices, got {len(set(pts))}")
+    for i in range(len(pts)):
+        if pts[i] == pts[i - 1]:
+            j = i if i else len(pts) - 1
+            raise ScenarioError(file, f"{key}[{j}]", f"repeats the {'previous' if i else 'first'} vertex {_fmt(pts[i])}")
+    poly = Polygon(pts)
+    if poly.is_valid:
+        return poly
+    if poly.convex_hull.area == 0:
+        raise ScenarioError(file, key, "has zero area (its vertices are collinear)")
+    where = re.search(r"\[([-+0-9.eE]+) ([-+0-9.eE]+)\]", shapely.is_valid_reason(poly))
+    near = f" near ({float(where[1]):g}, {float(where[2]):g})" if where else ""
+    raise ScenarioError(file, key, f"self-intersecting: not a simple polygon (edges cross or touch{near})")
+
+
+def _polyline(file: str, key: str, points: Any, boundary: Polygon) -> LineString:
+    pts = _as_points(file, key, points)
+    if len(pts) < 2:
+        raise ScenarioError(file, key, f"needs at least 2 points, got {len(pts)}")
+    for i in range(1, len(pts)):
+        if pts[i] == pts[i - 1]:
+            raise ScenarioError(file, f"{key}[{i}]", f"repeats the previous point {_fmt(pts[i])}")
+    line = LineString(pts)
+    if not line.relate_pattern(boundary, "T********"):
+        raise ScenarioError(file, key, "lies outside the boundary")
+    return line
+
+
+def _check_floor(scn: Scenario) -> tuple[Polygon, list[Polygon], list[tuple[str, Any]]]:
+    """Boundary, obstacles (overlapping the boundary) and every wall as (name, geometry)."""
+    file = scn.source
+    boundary = _polygon(file, "boundary", scn.boundary)
+    obstacles = []
+    for k, verts in enumerate(scn.obstacles):
+        obs = _polygon(file, f"obstacles[{k}]", verts)
+        if not obs.relate_pattern(boundary, "T********"):  # interiors do not meet
+            raise ScenarioError(file, f"obstacles[{k}]", "lies outside the boundary")
+        obstacles.append(obs)
+    if boundary.difference(unary_union(obstacles)).area <= 1e-12 * boundary.area:
+        raise ScenarioError(file, "obstacles", "leave no free space: they cover the whole boundary")
+    walls: list[tuple[str, Any]] = [("the boundary", boundary.exterior)]
+    walls += [(f"obstacles[{k}]", obs.exterior) for k, obs in enumerate(obstacles)]
+    walls += [(f"barriers[{k}]", _polyline(file, f"barriers[{k}]", b, boundary))
+              for k, b in enumerate(scn.barriers)]
+    return boundary, obstacles, walls
+
+
+def _check_bases(scn: Scenario, boundary: Polygon, obstacles: list[Polygon],
+                 walls: list[tuple[str, Any]]) -> None:
+    """Every base station in free space, at least R from every wall and from the other bases."""
+    file, radius = scn.source, float(scn.robot.radius)
+    bases = _as_points(file, "base_stations", scn.base_stations)
+    if not bases:
+        raise ScenarioError(file, "base_stations", "needs at least one base station")
+    for k, p in enumerate(bases):
+        key, pt = f"base_stations[{k}]", ShPoint(p)
+        if not boundary.covers(pt):
+            raise ScenarioError(file, key, f"{_fmt(p)} is not in free space: it lies outside the boundary")
+        for j, obs in enumerate(obstacles):
+            if obs.contains(pt):
+                raise ScenarioError(file, key, f"{_fmt(p)} is not in free space: it lies inside obstacles[{j}]")
+        for name, wall in walls:
+            d = wall.distance(pt)
+            if d < radius:
+                raise ScenarioError(file, key, f"{_fmt(p)} is {d:g} from a wall ({name}), "
+                                               f"closer than the robot radius R = {radius:g}")
+        for j in range(k):
+            d = math.dist(p, bases[j])
+            if d < 2 * radius:
+                raise ScenarioError(file, key, f"{_fmt(p)} overlaps base_stations[{j}]: centres {d:g} apart, "
+                                               f"less than 2*R = {2 * radius:g}")
+
+
+def validate(scn: Scenario) -> Scenario:
+    """Check the geometric and numeric rules of formats.md; return scn or raise ScenarioError."""
+    file = scn.source
+    _check_name(file, scn.name, scn.description)
+    _check_robot(file, scn.robot)
+    boundary, obstacles, walls = _check_floor(scn)
+    _check_bases(scn, boundary, obstacles, walls)
+    _check_coverage(file, scn.coverage)
+    _check_events(file, scn.events, scn.dispatch)
+    return scn

@@ -1,0 +1,51 @@
+"""What a robot perceives: neighbour ids and bearings from its omnidirectional camera (7.2).
+
+This module is the boundary between truth and algorithm: it reads true positions from the
+world and hands the algorithms only bearings in each robot's own frame, never coordinates.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .world import World
+
+__all__ = ["Perception", "Camera", "wrap_angle"]
+
+
+def wrap_angle(a: float) -> float:
+    """Wrap an angle to [-pi, pi) (7.2.1)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class Perception:
+    """One robot's view: bearing (robot frame, rad, counter-clockwise) of each neighbour id."""
+
+    robot: int
+    bearings: dict[int, float]
+
+
+class Camera:
+    """Bearing-only camera of range r_v: neighbours are closer than r_v with no wall between (7.2)."""
+
+    def __init__(self, world: World, visibility: float) -> None:
+        self.world = world
+        self.visibility = float(visibility)
+
+    def neighbours(self, rid: int) -> list[int]:
+        """Ids of the robots rid sees (sorted, for reproducibility)."""
+        p = self.world.position(rid)
+        out = [o for o in self.world.robots_within(p, self.visibility)
+               if o != rid and self.world.line_of_sight(p, self.world.position(o))]
+        out.sort()
+        return out
+
+    def perceive(self, rid: int) -> Perception:
+        px, py = self.world.position(rid)
+        heading = self.world.angle(rid)
+        bearings = {}
+        for o in self.neighbours(rid):
+            ox, oy = self.world.position(o)
+            bearings[o] = wrap_angle(math.atan2(oy - py, ox - px) - heading)
+        return Perception(rid, bearings)

@@ -1,0 +1,311 @@
+"""One coverage run: scenario in, metrics and final network out (Algorithm 1 on the physics).
+
+This is the only place where truth and algorithm meet: the world and camera produce
+perceptions, the planner answers with bearing-defined drives, the controller moves bodies.
+A run is a pure function of scenario, overrides and seed.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import networkx as nx
+import numpy as np
+
+from . import metrics
+from .algorithms.coverage import CoveragePlanner, Expansion, Outcome
+from .bodies.disc import DiscRobot
+from .controller import Controller
+from .scenario import Scenario
+from .sensing import Camera
+from .snapshot import EdgeKind, Snapshot
+from .world import World
+
+__all__ = ["CoverageResult", "Robot", "run_coverage", "Simulation"]
+
+BASE_GROUP = 1  # robots leaving a base station do not collide with it
+
+
+@dataclass(frozen=True)
+class Robot:
+    id: int
+    x: float
+    y: float
+    base_station: bool
+    alive: bool = True
+
+
+@dataclass(frozen=True)
+class CoverageResult:
+    """What a coverage run returns: the final network (true positions) and its figures."""
+
+    scenario: Scenario
+    robots: tuple[Robot, ...]
+    edges: tuple[tuple[int, int], ...]
+    metrics: dict[str, Any]
+    seed: int
+    final: Snapshot | None = None
+
+    @property
+    def complete(self) -> bool:
+        return bool(self.metrics["complete"])
+
+    def positions(self) -> np.ndarray:
+        return np.array([(r.x, r.y) for r in self.robots if r.alive], dtype=float).reshape(-1, 2)
+
+
+@dataclass
+class _Timers:
+    planner: float = 0.0
+    physics: float = 0.0
+    sensing: float = 0.0
+
+
+class Simulation:
+    """The run loop's state: world, camera, planner, controller and the slot <-> robot map."""
+
+    def __init__(self, scn: Scenario, *, incremental: bool = True,
+                 on_snapshot: Callable[[Snapshot], None] | None = None, every: int = 4,
+                 live_coverage: bool = False) -> None:
+        cov = scn.coverage
+        self.scn = scn
+        self.rng = np.random.default_rng(cov.seed)
+        self.disc = DiscRobot(scn.robot.radius)
+        self.world = World(scn.walls(), scn.robot.radius, touch_sensors=cov.touch_sensors)
+        self.camera = Camera(self.world, scn.robot.visibility)
+        self.planner = CoveragePlanner(cov.rules, cov.directions, cov.seed, incremental)
+        self.on_snapshot = on_snapshot
+        self.every = max(1, int(every))
+        self.live_coverage = live_coverage
+        self.controller = Controller(self.world, self.disc, scn.robot.visibility, hook=self._after_step)
+        self.robot_at: dict[int, int] = {}  # slot -> robot id
+        self.slot_of: dict[int, int] = {}  # robot id -> slot
+        self.slot_pos: dict[int, tuple[float, float]] = {}  # slot -> where its robot ended
+        self.bases: dict[int, tuple[float, float]] = {}  # base slot -> base point
+        self.base_robots: set[int] = set()
+        self.moving: set[int] = set()
+        self.just_placed = -1
+        self.next_id = 1
+        self.deployed = 0
+        self.rejected = 0
+        self.timers = _Timers()
+        self._coverage_now = math.nan
+        for p in scn.base_stations:
+            slot = self.planner.new_slot(base=True)
+            rid = self._spawn(p)
+            self.world.set_group(rid, BASE_GROUP)
+            self.base_robots.add(rid)
+            self._assign(slot, rid)
+            self.bases[slot] = p
+        self._observe(list(self.bases))
+
+    # -- bookkeeping ---------------------------------------------------------------------------
+    def _spawn(self, p: tuple[float, float]) -> int:
+        rid = self.next_id
+        self.next_id += 1
+        self.world.add_robot(rid, *self.disc.build(p, float(self.rng.uniform(-math.pi, math.pi))))
+        self.deployed += 1
+        return rid
+
+    def _assign(self, slot: int, rid: int) -> None:
+        self.robot_at[slot] = rid
+        self.slot_of[rid] = slot
+        self.slot_pos[slot] = self.world.position(rid)
+
+    def _view(self, slot: int) -> dict[int, float]:
+        per = self.camera.perceive(self.robot_at[slot])
+        return {self.slot_of[o]: b for o, b in per.bearings.items() if o in self.slot_of}
+
+    def _observe(self, slots: list[int]) -> None:
+        """Perceive `slots` and their neighbours (old and new) and hand the views to the planner."""
+        t0 = time.perf_counter()
+        views = {s: self._view(s) for s in slots}
+        around = set()
+        for s in slots:
+            around.update(views[s])
+            around.update(self.planner.b.get(s, ()))
+        for s in around - views.keys():
+            views[s] = self._view(s)
+        t1 = time.perf_counter()
+        self.planner.observe(views)
+        self.timers.sensing += t1 - t0
+        self.timers.planner += time.perf_counter() - t1
+
+    def _after_step(self) -> None:
+        if self.on_snapshot is not None and self.world.steps % self.every == 0:
+            self.on_snapshot(self.snapshot())
+
+    # -- one cycle --------------------------------------------------------------------------------
+    def cycle(self, exp: Expansion) -> bool:
+        """Test drive, then push along the path if the planner accepts; True if a slot was added."""
+        path = exp.path
+        driver_slot = path[-1]
+        from_base = driver_slot in self.bases
+        where = dict(self.slot_pos)
+        heading = {s: self.world.angle(self.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
+        if from_base:
+            driver = self._spawn(self.bases[driver_slot])
+            self.world.set_group(driver, BASE_GROUP)
+        else:
+            driver = self.robot_at[driver_slot]
+        goal = self.controller.goal(exp.drive, where, heading)
+        keep = [where[k] for k in exp.keep]
+        self.moving = {driver}
+        t0 = time.perf_counter()
+        res = self.controller.test_drive(driver, goal, keep, release=self.bases.get(driver_slot))
+        outcome = Outcome(res.status, res.travelled >= 4.0 * self.scn.robot.radius,
+                          tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors))
+        accepted = self.planner.accepts(outcome)
+        self.planner.close(exp.item)
+        if not accepted:
+            self.rejected += 1
+            self._go_back(driver, driver_slot, from_base)
+            self.timers.physics += time.perf_counter() - t0
+            self.moving = set()
+            return False
+        new_slot = self.planner.new_slot()
+        self._assign(new_slot, driver)
+        changed = [new_slot]
+        if not from_base:
+            changed += self._push(path)
+        self.timers.physics += time.perf_counter() - t0
+        self.moving = set()
+        self.just_placed = driver
+        self._observe(changed)
+        if outcome.wall_touches and self.planner.rules == "thesis":
+            self.planner.record_walls(new_slot, outcome.wall_touches)
+        return True
+
+    def _go_back(self, driver: int, slot: int, from_base: bool) -> None:
+        target = self.bases[slot] if from_base else self.slot_pos[slot]
+        self.controller.move_all({driver: target})
+        if from_base:
+            self.world.remove_robot(driver)
+            self.deployed -= 1  # it never left the base station for good
+
+    def _push(self, path: tuple[int, ...]) -> list[int]:
+        """Every robot on the path moves one slot forward; a new robot leaves the base (8.1.4).
+
+        Each mover drives to where the robot ahead stood and, as the visual-homing controller
+        converges to the bearings its predecessor saw (7.2.2), takes its heading too; so only
+        movers that did not arrive need a new look.
+        """
+        base = path[0]
+        newcomer = self._spawn(self.bases[base])
+        self.world.set_group(newcomer, BASE_GROUP)
+        movers = [newcomer] + [self.robot_at[s] for s in path[1:-1]]
+        dest = list(path[1:])
+        targets = {r: self.slot_pos[d] for r, d in zip(movers, dest)}
+        headings = {r: self.world.angle(self.robot_at[d]) if d in self.robot_at else 0.0
+                    for r, d in zip(movers, dest)}
+        self.moving = set(movers)
+        arrived = self.controller.move_all(targets, release={newcomer: self.bases[base]})
+        stale = []
+        for r, d in zip(movers, dest):
+            self._assign(d, r)
+            if arrived[r]:
+                self.world.set_angle(r, headings[r])
+            else:
+                stale.append(d)
+        return stale
+
+    # -- results ------------------------------------------------------------------------------------
+    def snapshot(self, caption: str = "") -> Snapshot:
+        ids = np.array(sorted(self.world.robot_ids()), dtype=int)
+        index = {int(r): k for k, r in enumerate(ids)}
+        pos = np.array([self.world.position(int(r)) for r in ids], dtype=float).reshape(-1, 2)
+        ang = np.array([self.world.angle(int(r)) for r in ids], dtype=float)
+        kinds = self.planner.edge_kinds()
+        edges, ek = [], []
+        for (a, c), kind in kinds.items():
+            ra, rc = self.robot_at.get(a), self.robot_at.get(c)
+            if ra in index and rc in index:
+                edges.append((index[ra], index[rc]))
+                ek.append(kind)
+        return Snapshot(
+            time=self.world.time, step=self.world.steps, cycle=self.planner.cycle, ids=ids,
+            positions=pos, angles=ang, alive=np.ones(len(ids), bool),
+            base=np.array([int(r) in self.base_robots for r in ids], bool),
+            moving=np.array([int(r) in self.moving for r in ids], bool),
+            edges=np.array(edges, dtype=int).reshape(-1, 2), edge_kinds=np.array(ek, dtype=int),
+            just_placed=self.just_placed, radius=self.scn.robot.radius,
+            visibility=self.scn.robot.visibility, coverage=self._coverage_now, caption=caption)
+
+    def placed_robots(self) -> list[int]:
+        return sorted(self.robot_at.values())
+
+
+def run_coverage(scn: Scenario, *, incremental: bool = True,
+                 on_snapshot: Callable[[Snapshot], None] | None = None, every: int = 4,
+                 progress: Callable[[int, int], None] | None = None,
+                 max_cycles: int | None = None) -> CoverageResult:
+    """Run coverage on a validated scenario until the fence is empty or robots/time run out."""
+    t_start = time.perf_counter()
+    sim = Simulation(scn, incremental=incremental, on_snapshot=on_snapshot, every=every)
+    max_robots = scn.coverage.max_robots
+    cycle_cap = max_cycles or 20 * max_robots + 100
+    reason, complete = "", False
+    while True:
+        t0 = time.perf_counter()
+        exp = sim.planner.next_expansion()
+        sim.timers.planner += time.perf_counter() - t0
+        if exp is None:
+            complete = True
+            break
+        if len(sim.robot_at) >= max_robots:
+            reason = f"max_robots ({max_robots}) reached with the fence still open"
+            break
+        if sim.planner.cycle > cycle_cap:
+            reason = f"cycle limit ({cycle_cap}) reached"
+            break
+        sim.cycle(exp)
+        if progress is not None:
+            progress(len(sim.robot_at), sim.planner.open_items())
+    wall = time.perf_counter() - t_start
+    return _result(sim, complete, reason, wall)
+
+
+def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> CoverageResult:
+    scn = sim.scn
+    ids = sim.placed_robots()
+    robots = tuple(Robot(r, *sim.world.position(r), r in sim.base_robots) for r in ids)
+    pos = np.array([(r.x, r.y) for r in robots], dtype=float).reshape(-1, 2)
+    g = nx.Graph()
+    g.add_nodes_from(ids)
+    for r in ids:
+        g.add_edges_from((r, o) for o in sim.camera.neighbours(r) if o > r and o in g)
+    bounds = metrics.bounds(scn)
+    cov = metrics.coverage_fraction(scn, pos)
+    sim._coverage_now = cov
+    m: dict[str, Any] = {
+        "complete": complete,
+        "robots": len(robots),
+        "deployed": sim.deployed,
+        "removed": 0,
+        "failed": 0,
+        "steps": sim.planner.cycle,
+        "coverage_fraction": round(cov, 6),
+        "bound_n_mc": bounds["bound_n_mc"],
+        "wall_time_s": round(wall, 3),
+        "incomplete_reason": reason,
+        "rules": scn.coverage.rules,
+        "bound_area": bounds["bound_area"],
+        "bound_n_m": bounds["bound_n_m"],
+        "ratio": round(len(robots) / bounds["bound_area"], 4),
+        "free_area": round(bounds["free_area"], 4),
+        "physics_steps": sim.world.steps,
+        "drives_rejected": sim.rejected,
+        "connected": bool(len(robots) > 0 and nx.is_connected(g)) if len(scn.base_stations) == 1
+        else nx.number_connected_components(g) <= len(scn.base_stations),
+        "min_pair_gap": round(float(metrics.min_pair_gap(pos, scn.robot.radius)), 6),
+        "min_wall_clearance": round(float(metrics.min_wall_clearance(scn, pos)), 6),
+        "planner_time_s": round(sim.timers.planner, 4),
+        "sensing_time_s": round(sim.timers.sensing, 4),
+        "physics_time_s": round(sim.timers.physics, 4),
+        "hop_recomputes": sim.planner.full_recomputes,
+    }
+    caption = "complete" if complete else f"incomplete: {reason}"
+    final = sim.snapshot(caption)
+    return CoverageResult(scn, robots, tuple(sorted(g.edges())), m, scn.coverage.seed, final)

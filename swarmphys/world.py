@@ -1,0 +1,186 @@
+"""The physics world: a pymunk space of static wall segments and circular robot bodies.
+
+The world knows nothing of coverage. It holds bodies, steps the physics, answers
+line-of-sight and proximity queries, and turns every new contact into a touch event.
+Resting robots are parked as STATIC bodies, so only the robots being driven cost solver work.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+import pymunk
+
+__all__ = ["TouchEvent", "World", "WALL", "ROBOT", "sensor_index"]
+
+Point = tuple[float, float]
+
+WALL = 1  # collision type and filter category of wall segments
+ROBOT = 2  # collision type and filter category of robot bodies
+_WALLS_ONLY = pymunk.ShapeFilter(mask=WALL)
+_ROBOTS_ONLY = pymunk.ShapeFilter(mask=ROBOT)
+
+
+@dataclass(frozen=True)
+class TouchEvent:
+    """One touch sensor firing (7.2.3): which robot, which of its N_s sensors, what it hit."""
+
+    time: float
+    robot: int
+    sensor: int
+    kind: str  # "wall" or "robot"
+    other: int  # wall index (into the wall list) or robot id
+
+
+def sensor_index(direction: float, heading: float, n_sensors: int) -> int:
+    """The sensor of a ring of n_sensors (sensor 0 facing the heading) that faces `direction`."""
+    width = 2.0 * math.pi / n_sensors
+    return int(math.floor(((direction - heading) / width) + 0.5)) % n_sensors
+
+
+class World:
+    """A pymunk space with walls and robots; slop and solver set relative to the robot radius R."""
+
+    def __init__(self, walls: Sequence[tuple[Point, Point]], radius: float, *,
+                 touch_sensors: int = 8, dt: float = 1.0 / 30.0) -> None:
+        self.radius = float(radius)
+        self.dt = float(dt)
+        self.touch_sensors = int(touch_sensors)
+        self.time = 0.0
+        self.steps = 0
+        space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.iterations = 20
+        # pymunk's default slop (0.1 length units) lets a pushed body tunnel through a wall
+        # when R is small; 2 % of R keeps penetration invisible at any scale.
+        space.collision_slop = 0.02 * self.radius
+        space.collision_bias = pow(1.0 - 0.3, 60.0)
+        self.space = space
+        self._wall_shapes: list[pymunk.Segment] = []
+        for k, (a, b) in enumerate(walls):
+            seg = pymunk.Segment(space.static_body, a, b, 0.0)
+            seg.collision_type = WALL
+            seg.filter = pymunk.ShapeFilter(categories=WALL)
+            seg.friction = 0.0
+            seg.wall_index = k  # type: ignore[attr-defined]
+            self._wall_shapes.append(seg)
+        space.add(*self._wall_shapes)
+        self._bodies: dict[int, pymunk.Body] = {}
+        self._touches: list[TouchEvent] = []
+        space.on_collision(ROBOT, WALL, begin=self._on_robot_wall)
+        space.on_collision(ROBOT, ROBOT, begin=self._on_robot_robot)
+
+    # -- bodies ---------------------------------------------------------------------------
+    def add_robot(self, rid: int, body: pymunk.Body, shape: pymunk.Shape) -> None:
+        """Add a robot body (built by a body kind in swarmphys.bodies) under id rid."""
+        if rid in self._bodies:
+            raise KeyError(f"robot {rid} already exists")
+        shape.collision_type = ROBOT
+        shape.filter = pymunk.ShapeFilter(categories=ROBOT)
+        shape.robot_id = rid  # type: ignore[attr-defined]
+        self.space.add(body, shape)
+        self._bodies[rid] = body
+
+    def set_group(self, rid: int, group: int) -> None:
+        """Shapes sharing a non-zero group do not collide (a robot leaving its base station)."""
+        for shape in self._bodies[rid].shapes:
+            shape.filter = pymunk.ShapeFilter(group=group, categories=ROBOT)
+
+    def remove_robot(self, rid: int) -> None:
+        body = self._bodies.pop(rid)
+        self.space.remove(body, *body.shapes)
+
+    def set_driven(self, rid: int, driven: bool) -> None:
+        """Make a robot DYNAMIC (it can be driven and is stopped by walls) or park it STATIC."""
+        body = self._bodies[rid]
+        if driven and body.body_type != pymunk.Body.DYNAMIC:
+            body.body_type = pymunk.Body.DYNAMIC
+        elif not driven and body.body_type != pymunk.Body.STATIC:
+            body.velocity = (0.0, 0.0)
+            body.angular_velocity = 0.0
+            body.body_type = pymunk.Body.STATIC
+            self.space.reindex_shapes_for_body(body)
+
+    def is_driven(self, rid: int) -> bool:
+        return self._bodies[rid].body_type == pymunk.Body.DYNAMIC
+
+    def set_velocity(self, rid: int, vx: float, vy: float) -> None:
+        body = self._bodies[rid]
+        body.velocity = (vx, vy)
+        body.angular_velocity = 0.0  # wheeled robots do not spin from a bump
+
+    def set_angle(self, rid: int, angle: float) -> None:
+        body = self._bodies[rid]
+        body.angle = angle
+        self.space.reindex_shapes_for_body(body)
+
+    def place(self, rid: int, position: Point) -> None:
+        """Put a parked robot somewhere (spawning at a base station); not for driving."""
+        body = self._bodies[rid]
+        body.position = position
+        self.space.reindex_shapes_for_body(body)
+
+    # -- state ----------------------------------------------------------------------------
+    def position(self, rid: int) -> Point:
+        p = self._bodies[rid].position
+        return (p.x, p.y)
+
+    def angle(self, rid: int) -> float:
+        return self._bodies[rid].angle
+
+    def robot_ids(self) -> list[int]:
+        return list(self._bodies)
+
+    def has_robot(self, rid: int) -> bool:
+        return rid in self._bodies
+
+    @property
+    def wall_count(self) -> int:
+        return len(self._wall_shapes)
+
+    # -- stepping and touch ---------------------------------------------------------------
+    def step(self) -> None:
+        self.space.step(self.dt)
+        self.time += self.dt
+        self.steps += 1
+
+    def drain_touches(self) -> list[TouchEvent]:
+        """Touch events since the last call, in the order they fired."""
+        out, self._touches = self._touches, []
+        return out
+
+    def _touch(self, shape: pymunk.Shape, normal: pymunk.Vec2d, kind: str, other: int) -> None:
+        body = shape.body
+        sensor = sensor_index(math.atan2(normal.y, normal.x), body.angle, self.touch_sensors)
+        self._touches.append(TouchEvent(self.time, shape.robot_id, sensor, kind, other))
+
+    def _on_robot_wall(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        robot, wall = arbiter.shapes
+        self._touch(robot, arbiter.normal, "wall", wall.wall_index)
+
+    def _on_robot_robot(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        a, b = arbiter.shapes
+        n = arbiter.normal  # points from a to b
+        self._touch(a, n, "robot", b.robot_id)
+        self._touch(b, -n, "robot", a.robot_id)
+
+    # -- queries --------------------------------------------------------------------------
+    def line_of_sight(self, a: Point, b: Point) -> bool:
+        """True when the segment a-b crosses no wall (robots never occlude)."""
+        return self.space.segment_query_first(a, b, 0.0, _WALLS_ONLY) is None
+
+    def robots_within(self, point: Point, distance: float) -> list[int]:
+        """Ids of robots whose centre lies closer than `distance` to point (pymunk's index)."""
+        hits = self.space.point_query(point, max(distance - self.radius, 0.0), _ROBOTS_ONLY)
+        px, py = point
+        d2 = distance * distance
+        out = []
+        for h in hits:
+            c = h.shape.body.position
+            if (c.x - px) ** 2 + (c.y - py) ** 2 < d2:
+                out.append(h.shape.robot_id)
+        return out
+
+    def walls_near(self, point: Point, distance: float) -> Iterable[int]:
+        return (h.shape.wall_index for h in self.space.point_query(point, distance, _WALLS_ONLY))
