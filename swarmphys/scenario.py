@@ -354,11 +354,14 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
     _integer(file, "coverage.directions", cov.directions, 4)
 
 
-def _check_events(file: str, events: tuple[EventSpec, ...], dispatch: DispatchParams) -> None:
+def _check_events(file: str, events: tuple[EventSpec, ...]) -> None:
     for i, ev in enumerate(events):
         _as_point(file, f"events[{i}].at", ev.at)
         _in_range(file, f"events[{i}].lambda", ev.lam, 0.0, open_lo=True)
         _in_range(file, f"events[{i}].threshold", ev.threshold, 0.0, open_lo=True)
+
+
+def _check_dispatch(file: str, dispatch: DispatchParams) -> None:
     _integer(file, "dispatch.max_robots", dispatch.max_robots, 1)
     _in_range(file, "dispatch.k", dispatch.k, 0.0, 1.0, open_lo=True, open_hi=True)
 
@@ -448,5 +451,6 @@ def validate(scn: Scenario) -> Scenario:
     boundary, obstacles, walls = _check_floor(scn)
     _check_bases(scn, boundary, obstacles, walls)
     _check_coverage(file, scn.coverage)
-    _check_events(file, scn.events, scn.dispatch)
+    _check_events(file, scn.events)
+    _check_dispatch(file, scn.dispatch)
     return scn

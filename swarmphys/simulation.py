@@ -174,6 +174,10 @@ class Simulation:
         self.moving = set()
         self.just_placed = driver
         self._observe(changed)
+        if self.live_coverage and (len(self.robot_at) < 500 or len(self.robot_at) % 25 == 0):
+            pos = np.array([self.world.position(r) for r in self.robot_at.values()])
+            self._coverage_now = metrics.coverage_fraction(
+                self.scn, pos, resolution=self.scn.robot.visibility / 8)
         if outcome.wall_touches and self.planner.rules == "thesis":
             self.planner.record_walls(new_slot, outcome.wall_touches)
         return True
@@ -243,7 +247,8 @@ def run_coverage(scn: Scenario, *, incremental: bool = True,
                  max_cycles: int | None = None) -> CoverageResult:
     """Run coverage on a validated scenario until the fence is empty or robots/time run out."""
     t_start = time.perf_counter()
-    sim = Simulation(scn, incremental=incremental, on_snapshot=on_snapshot, every=every)
+    sim = Simulation(scn, incremental=incremental, on_snapshot=on_snapshot, every=every,
+                     live_coverage=on_snapshot is not None)
     max_robots = scn.coverage.max_robots
     cycle_cap = max_cycles or 20 * max_robots + 100
     reason, complete = "", False

@@ -10,13 +10,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .draw import FrameRenderer
+from .recorder import Recorder
 from .video import VideoWriter, open_writer, save_png
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..scenario import Scenario
     from ..snapshot import Snapshot
 
-__all__ = ["FrameRenderer", "VideoWriter", "open_writer", "save_png", "render_png"]
+__all__ = ["FrameRenderer", "Recorder", "VideoWriter", "open_writer", "save_png", "render_png"]
 
 
 def render_png(

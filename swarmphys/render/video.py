@@ -244,6 +244,7 @@ class VideoWriter:
             assert self._tmp is not None
             if not self._tmp.exists() or self._tmp.stat().st_size == 0:
                 raise RuntimeError(f"{self.path}: the encoder produced no output")
+            os.chmod(self._tmp, 0o644)
             os.replace(self._tmp, self.path)
             self._tmp = None
         except BaseException:
@@ -318,6 +319,7 @@ def save_png(surface_or_frame: Any, path: str | os.PathLike[str]) -> Path:
     tmp = _temp_path(final, ".part.png")
     try:
         pg.image.save(surf, str(tmp))
+        os.chmod(tmp, 0o644)
         os.replace(tmp, final)
     except BaseException:
         _unlink_quietly(tmp)

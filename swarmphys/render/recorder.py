@@ -1,0 +1,46 @@
+"""Recorder: turns the snapshots of a running simulation into a video, frame by frame."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from .draw import FrameRenderer
+from .video import open_writer
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..scenario import Scenario
+    from ..snapshot import Snapshot
+
+__all__ = ["Recorder"]
+
+
+class Recorder:
+    """Callable sink for `run_coverage(on_snapshot=...)`; writes MP4 or GIF by the extension.
+
+    Use as a context manager: on an exception nothing is left at the output path.
+    """
+
+    def __init__(self, scn: "Scenario", path: str | os.PathLike[str], fps: float = 30.0,
+                 size: tuple[int, int] = (960, 720)) -> None:
+        self.renderer = FrameRenderer(scn, size=size)
+        self.writer = open_writer(path, fps=fps, size=self.renderer.size)
+        self.path = Path(path)
+        self.last: "Snapshot | None" = None
+
+    def __call__(self, snapshot: "Snapshot") -> None:
+        self.last = snapshot
+        self.writer.add(self.renderer.render(snapshot))
+
+    def finish(self, final: "Snapshot | None" = None, hold: int = 0) -> Path:
+        """Append the final frame `hold` times (a still at the end), then close the file."""
+        for _ in range(hold if final is not None else 0):
+            self.writer.add(self.renderer.render(final))
+        return self.writer.close()
+
+    def __enter__(self) -> "Recorder":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is not None:
+            self.writer.abort()

@@ -1,0 +1,1 @@
+"""Scenario files that ship with swarmphys (the default is rect-25x20)."""

@@ -1,0 +1,51 @@
+"""The state file (formats.md): the network at the end of coverage plus its figures."""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from .simulation import CoverageResult
+
+__all__ = ["FORMAT", "state_dict", "write_state", "write_atomic"]
+
+FORMAT = "swarmphys-state/1"
+
+
+def state_dict(result: CoverageResult, dispatch: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The JSON-ready state of a finished coverage run."""
+    scn = result.scenario
+    return {
+        "format": FORMAT,
+        "scenario": scn.name,
+        "robot": {"radius": scn.robot.radius, "visibility": scn.robot.visibility},
+        "seed": result.seed,
+        "robots": [{"id": r.id, "x": round(r.x, 6), "y": round(r.y, 6),
+                    "base_station": r.base_station, "alive": r.alive} for r in result.robots],
+        "edges": [list(e) for e in result.edges],
+        "metrics": dict(result.metrics),
+        "dispatch": dispatch or {},
+    }
+
+
+def write_atomic(path: str | os.PathLike[str], text: str) -> Path:
+    """Write text to a temporary file beside path, then rename it into place."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o644)  # mkstemp makes files private; a state file is for everyone
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def write_state(result: CoverageResult, path: str | os.PathLike[str]) -> Path:
+    return write_atomic(path, json.dumps(state_dict(result), indent=1) + "\n")
