@@ -1,0 +1,47 @@
+"""Robots at the end / area bound for every shipped scenario (and the unseen test floors),
+under both rule sets. Prints a Markdown table.
+
+    .venv/bin/python benchmarks/ratios.py [--floors] [--jobs 2] [names...]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from swarmphys import load_scenario, run_coverage
+from swarmphys.scenario import bundled_scenarios
+
+FLOORS = Path(__file__).resolve().parent.parent / "tests" / "floors"
+
+
+def one(job: tuple[str, str]) -> tuple[str, str, dict]:
+    src, rules = job
+    scn = load_scenario(src, rules=rules)
+    m = run_coverage(scn).metrics
+    return scn.name, rules, m
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("names", nargs="*")
+    ap.add_argument("--floors", action="store_true", help="also the unseen floors of tests/floors")
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    sources = a.names or list(bundled_scenarios())
+    if a.floors:
+        sources += [str(p) for p in sorted(FLOORS.glob("*.toml"))]
+    jobs = [(s, r) for s in sources for r in ("swarmphys", "thesis")]
+    print("| scenario | rules | complete | robots | area bound | ratio | coverage | cycles | physics steps | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    with ProcessPoolExecutor(a.jobs) as ex:
+        for name, rules, m in ex.map(one, jobs):
+            print(f"| {name} | {rules} | {'yes' if m['complete'] else 'NO'} | {m['robots']} | "
+                  f"{m['bound_area']} | {m['ratio']:.3f} | {m['coverage_fraction']:.4f} | {m['steps']} | "
+                  f"{m['physics_steps']} | {m['wall_time_s']:.2f} |", flush=True)
+    sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()
