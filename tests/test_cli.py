@@ -1,0 +1,75 @@
+"""The command line: exit status, messages on bad input, outputs written whole."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+from swarmphys.cli import main
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+
+
+def test_run_default_complete_writes_state(tmp_path: Path, capsys) -> None:
+    state = tmp_path / "s.json"
+    assert main(["run", "--no-video", "--quiet", "--state", str(state)]) == 0
+    data = json.loads(state.read_text())
+    assert data["scenario"] == "rect-25x20" and data["metrics"]["complete"] is True
+
+
+def test_incomplete_exits_1(tmp_path: Path) -> None:
+    state = tmp_path / "s.json"
+    assert main(["run", "--no-video", "--quiet", "--max-robots", "3", "--state", str(state)]) == 1
+    assert json.loads(state.read_text())["metrics"]["complete"] is False
+
+
+def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "x"\nboundary = [[0,0],[4,0],[4,4],[0,4]]\nbase_stations = [[2,2]]\n'
+                   '[robot]\nradius = 0.1\nvisibility = 1.0\ncolour = "red"\n')
+    state = tmp_path / "s.json"
+    assert main(["run", str(bad), "--quiet", "--state", str(state)]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err and "robot.colour" in err and "unknown key" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not state.exists() and list(tmp_path.iterdir()) == [bad]
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--radius", "-1"], "robot.radius"),
+    (["--visibility", "0.3"], "robot.visibility"),
+    (["--out", "run.avi"], ".avi"),
+])
+def test_bad_options_exit_2(tmp_path: Path, capsys, args, needle) -> None:
+    os.chdir(tmp_path)
+    assert main(["run", "--quiet", *args]) == 2
+    assert needle in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_gif_and_png_written(tmp_path: Path) -> None:
+    out = tmp_path / "run.gif"
+    assert main(["run", "--quiet", "--out", str(out), "--every", "40", "--fps", "10"]) == 0
+    with Image.open(out) as im:
+        assert im.n_frames > 10
+    with Image.open(out.with_suffix(".png")) as im:
+        assert im.size == (960, 720)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.gif", "run.png"]
+
+
+def test_scenarios_lists_bundled(capsys) -> None:
+    assert main(["scenarios"]) == 0
+    out = capsys.readouterr().out
+    assert "rect-25x20 (default)" in out and "sim_006" in out and "sb" in out
+
+
+def test_module_entry_point_runs_from_any_folder(tmp_path: Path) -> None:
+    proc = subprocess.run([sys.executable, "-m", "swarmphys", "run", "--no-video", "--quiet",
+                           "--state", "s.json"], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "s.json").exists()
