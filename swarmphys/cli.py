@@ -67,8 +67,7 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
 
 
 def _cmd_run(a: argparse.Namespace) -> int:
-    from .simulation import run_coverage
-    from .state import write_state
+    from .api import run
     if a.every < 1 or a.fps <= 0:
         raise _BadInput("--every must be >= 1 and --fps > 0")
     scn = load_scenario(a.scenario, seed=a.seed, radius=a.radius, visibility=a.visibility,
@@ -78,19 +77,9 @@ def _cmd_run(a: argparse.Namespace) -> int:
         raise _BadInput(f"--state: {a.state}: folder does not exist")
     update, close_bar = _progress(a.quiet)
     try:
-        if out is None:
-            result = run_coverage(scn, progress=update)
-        else:
-            os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-            from .render import Recorder, render_png
-            with Recorder(scn, out, fps=a.fps) as rec:
-                result = run_coverage(scn, on_snapshot=rec, every=a.every, progress=update)
-                rec.finish(result.final, hold=int(a.fps))
-            render_png(scn, result.final, out.with_suffix(".png"))
+        result = run(scn, video=out, state=a.state, every=a.every, fps=a.fps, progress=update)
     finally:
         close_bar()
-    if a.state:
-        write_state(result, a.state)
     if not a.quiet:
         m = result.metrics
         verdict = "complete" if m["complete"] else f"INCOMPLETE ({m['incomplete_reason']})"

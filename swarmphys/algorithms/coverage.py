@@ -26,7 +26,7 @@ import numpy as np
 from ..snapshot import EdgeKind
 from .placement import (ApexDrive, BisectorDrive, Drive, RayDrive, RaysMeet,
                         edge_drive_swarmphys, edge_drive_thesis)
-from .rips import angular_gaps, ccw_angle, uncovered_sides
+from .rips import angular_gaps, ccw_angle, is_fictitious_exception, uncovered_sides
 
 __all__ = ["EdgeItem", "GapItem", "Expansion", "Outcome", "CoveragePlanner", "RULES"]
 
@@ -35,7 +35,6 @@ _TWO_PI = 2.0 * math.pi
 # A lone-direction probe is not sent within this angle of a neighbour: the apex probes of the
 # two bounding edges have already looked there (their apex lies 60-90 deg off the edge).
 GAP_EXCLUSION = math.radians(80.0)
-FORGET_CYCLES = 10  # edges untouched this long are drawn as frozen (the forgetting factor, 8.1.4)
 
 
 @dataclass(frozen=True, order=True)
@@ -92,7 +91,6 @@ class CoveragePlanner:
         self._rng = np.random.default_rng(seed)
         self.b: dict[int, dict[int, float]] = {}  # slot -> {neighbour slot: bearing}
         self.walls: dict[int, list[tuple[int, float]]] = {}  # slot -> (ref neighbour, offset)
-        self.changed: dict[int, int] = {}  # slot -> cycle of its last new view
         self.bases: set[int] = set()
         self.hop: dict[int, int] = {}
         self.closed: set[Item] = set()
@@ -111,7 +109,6 @@ class CoveragePlanner:
         sid = next(self._ids)
         self.b[sid] = {}
         self.walls[sid] = []
-        self.changed[sid] = self.cycle
         self._d0[sid] = float(self._rng.uniform(0.0, _TWO_PI))
         if base:
             self.bases.add(sid)
@@ -141,7 +138,6 @@ class CoveragePlanner:
             removed += [(s, n) for n in b[s].keys() - new.keys()]
             added += [(s, n) for n in new.keys() - b[s].keys()]
             b[s] = new
-            self.changed[s] = self.cycle
         for s, n in removed:
             if n not in views:
                 b[n].pop(s, None)
@@ -353,8 +349,10 @@ class CoveragePlanner:
 
     # -- what the renderer shows ------------------------------------------------------------
     def edge_kinds(self) -> dict[tuple[int, int], int]:
-        """Kind of every edge: fence (open side), obstacle (closed side), frozen or normal."""
+        """Kind of every edge: fence (open side), obstacle (closed side), frozen (a fictitious
+        exception of 8.1.4: both ends at most f_distance - 2 hops from a base) or normal."""
         out = {}
+        f_distance = self._heap[0][0] if self._heap else 0
         for a, ns in self.b.items():
             for c in ns:
                 if a >= c:
@@ -366,7 +364,8 @@ class CoveragePlanner:
                     out[(a, c)] = EdgeKind.FENCE
                 elif unc:
                     out[(a, c)] = EdgeKind.OBSTACLE
-                elif self.cycle - max(self.changed[a], self.changed[c]) > FORGET_CYCLES:
+                elif a in self.hop and c in self.hop and \
+                        is_fictitious_exception(self.hop[a], self.hop[c], f_distance):
                     out[(a, c)] = EdgeKind.FROZEN
                 else:
                     out[(a, c)] = EdgeKind.NORMAL

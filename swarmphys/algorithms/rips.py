@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Iterable, Mapping
+from typing import Callable, Iterable, Mapping
 
 __all__ = [
     "Bearings", "RipsComplex", "rips_complex", "side_of", "covered_sides", "uncovered_sides",
     "fence_sides", "ccw_angle", "Gap", "angular_gaps", "next_neighbour", "is_fictitious_exception",
+    "FenceSubcomplex", "fence_subcomplex",
 ]
 
 Bearings = Mapping[int, Mapping[int, float]]
@@ -117,3 +118,34 @@ def angular_gaps(b: Bearings, i: int) -> list[Gap]:
 def is_fictitious_exception(hop_i: int, hop_j: int, f_distance: int) -> bool:
     """8.1.4: an edge whose nodes are both at most f_distance - 2 hops from the base is not tested."""
     return hop_i <= f_distance - 2 and hop_j <= f_distance - 2
+
+
+@dataclass(frozen=True)
+class FenceSubcomplex:
+    """Algorithm 3's output: fence sides F, obstacle sides O and the exception edges E."""
+
+    fence: frozenset[tuple[int, int, int]]
+    obstacle: frozenset[tuple[int, int, int]]
+    exceptions: frozenset[tuple[int, int]]
+
+
+def fence_subcomplex(b: Bearings, is_obstacle: Callable[[int, int, int], bool],
+                     hop: Mapping[int, int] | None = None, f_distance: int | None = None) -> FenceSubcomplex:
+    """fenceSubcomplex (Algorithm 3): every uncovered side of an edge that is not an exception
+    goes to O if `is_obstacle(i, j, side)` (tried and blocked, or touching a wall) else to F.
+
+    With hop labels and f_distance, edges deep inside the network are fictitious exceptions
+    (8.1.4) and are not examined at all: the frontier-only computation.
+    """
+    fence, obstacle, exceptions = set(), set(), set()
+    for i, ns in b.items():
+        for j in ns:
+            if i >= j:
+                continue
+            if hop is not None and f_distance is not None and i in hop and j in hop \
+                    and is_fictitious_exception(hop[i], hop[j], f_distance):
+                exceptions.add((i, j))
+                continue
+            for s in uncovered_sides(b, i, j):
+                (obstacle if is_obstacle(i, j, s) else fence).add((i, j, s))
+    return FenceSubcomplex(frozenset(fence), frozenset(obstacle), frozenset(exceptions))
