@@ -8,8 +8,14 @@ if [ ! -x "$ROOT/.venv/bin/python" ]; then
 fi
 STAMP="$ROOT/.venv/.swarmphys-installed"
 if [ ! -f "$STAMP" ] || [ "$ROOT/pyproject.toml" -nt "$STAMP" ]; then
-  "$ROOT/.venv/bin/python" -m pip install --quiet --upgrade pip
-  "$ROOT/.venv/bin/python" -m pip install --quiet -e "$ROOT[test]"
+  echo "swarmphys: installing into $ROOT/.venv (first run only) ..." >&2
+  LOG="$ROOT/.venv/install.log"
+  if ! { "$ROOT/.venv/bin/python" -m pip install --upgrade pip \
+         && "$ROOT/.venv/bin/python" -m pip install -e "$ROOT[test]"; } >"$LOG" 2>&1; then
+    tail -n 30 "$LOG" >&2
+    echo "swarmphys: installation failed; full log in $LOG" >&2
+    exit 1
+  fi
   touch "$STAMP"
 fi
 export SDL_VIDEODRIVER="${SDL_VIDEODRIVER:-dummy}"

@@ -120,6 +120,11 @@ class Controller:
                 status = "sight"
                 break
             w.set_velocity(rid, *v)
+            press = w.pressed(rid)
+            if press is not None and math.hypot(*w.velocity(rid)) < 0.05 * math.hypot(*v):
+                status = press.kind  # pushing against something it already touches
+                walls = (press.sensor,) if press.kind == "wall" else ()
+                break
             if release is not None and math.dist(p, release) > 2.2 * self.robot.radius:
                 w.set_group(rid, 0)
                 release = None
@@ -135,6 +140,8 @@ class Controller:
             elif (since := since + 1) > 15:
                 break
         w.set_driven(rid, False)
+        resting = tuple(t.sensor for t in w.touching_walls(rid))
+        walls = tuple(sorted(set(walls) | set(resting)))
         return DriveResult(status, math.dist(start, w.position(rid)), walls)
 
     def move_all(self, targets: Mapping[int, Point], release: Mapping[int, Point] | None = None) -> dict[int, bool]:

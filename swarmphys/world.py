@@ -57,6 +57,7 @@ class World:
         space.collision_slop = 0.02 * self.radius
         space.collision_bias = pow(1.0 - 0.3, 60.0)
         self.space = space
+        self._sweep_radius = 0.98 * self.radius  # a touch (within slop) still begins a contact
         self._wall_shapes: list[pymunk.Segment] = []
         for k, (a, b) in enumerate(walls):
             seg = pymunk.Segment(space.static_body, a, b, 0.0)
@@ -68,6 +69,7 @@ class World:
         space.add(*self._wall_shapes)
         self._bodies: dict[int, pymunk.Body] = {}
         self._touches: list[TouchEvent] = []
+        self._pressed: dict[int, TouchEvent] = {}
         space.on_collision(ROBOT, WALL, begin=self._on_robot_wall)
         space.on_collision(ROBOT, ROBOT, begin=self._on_robot_robot)
 
@@ -106,9 +108,51 @@ class World:
         return self._bodies[rid].body_type == pymunk.Body.DYNAMIC
 
     def set_velocity(self, rid: int, vx: float, vy: float) -> None:
+        """Command a driven robot's velocity, cut so that this step cannot carry it into a wall
+        or another body (a swept query: pymunk has no continuous collision detection, and a
+        velocity re-commanded every step would undo the solver's push-out)."""
         body = self._bodies[rid]
-        body.velocity = (vx, vy)
+        self._pressed.pop(rid, None)
+        body.velocity = self._swept(rid, body, vx, vy)
         body.angular_velocity = 0.0  # wheeled robots do not spin from a bump
+
+    def pressed(self, rid: int) -> TouchEvent | None:
+        """The sensor pressed against a body that cut the last velocity command, if any: a robot
+        that already touches a wall and pushes on feels it without a new contact beginning."""
+        return self._pressed.get(rid)
+
+    def _press(self, rid: int, body: pymunk.Body, hit: pymunk.SegmentQueryInfo) -> None:
+        n = hit.normal  # points from the obstacle toward the robot
+        sensor = sensor_index(math.atan2(-n.y, -n.x), body.angle, self.touch_sensors)
+        other = hit.shape
+        if other.collision_type == WALL:
+            self._pressed[rid] = TouchEvent(self.time, rid, sensor, "wall", other.wall_index)
+        else:
+            self._pressed[rid] = TouchEvent(self.time, rid, sensor, "robot", other.robot_id)
+
+    def _swept(self, rid: int, body: pymunk.Body, vx: float, vy: float) -> tuple[float, float]:
+        shape = next(iter(body.shapes))
+        flt = pymunk.ShapeFilter(group=shape.filter.group, mask=WALL | ROBOT)
+        p = body.position
+        for _ in range(3):
+            end = (p.x + vx * self.dt, p.y + vy * self.dt)
+            if end == (p.x, p.y):
+                return (0.0, 0.0)
+            first = None
+            for hit in self.space.segment_query(p, end, self._sweep_radius, flt):
+                if hit.shape is shape or hit.normal.x * vx + hit.normal.y * vy >= 0.0:
+                    continue  # itself, or a contact it is moving away from or along
+                if first is None or hit.alpha < first.alpha:
+                    first = hit
+            if first is None:
+                return (vx, vy)
+            self._press(rid, body, first)
+            if first.alpha > 1e-9:
+                return (vx * first.alpha, vy * first.alpha)  # stop at the contact: touch fires
+            n = first.normal  # already touching: keep only the sliding component
+            dot = n.x * vx + n.y * vy
+            vx, vy = vx - dot * n.x, vy - dot * n.y
+        return (0.0, 0.0)
 
     def set_angle(self, rid: int, angle: float) -> None:
         body = self._bodies[rid]
@@ -125,6 +169,10 @@ class World:
     def position(self, rid: int) -> Point:
         p = self._bodies[rid].position
         return (p.x, p.y)
+
+    def velocity(self, rid: int) -> Point:
+        v = self._bodies[rid].velocity
+        return (v.x, v.y)
 
     def angle(self, rid: int) -> float:
         return self._bodies[rid].angle
@@ -180,6 +228,17 @@ class World:
             c = h.shape.body.position
             if (c.x - px) ** 2 + (c.y - py) ** 2 < d2:
                 out.append(h.shape.robot_id)
+        return out
+
+    def touching_walls(self, rid: int, margin: float = 0.05) -> list[TouchEvent]:
+        """Touch sensors of rid resting on a wall (within margin * R of contact)."""
+        body = self._bodies[rid]
+        p = body.position
+        out = []
+        for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY):
+            d = h.point - p
+            sensor = sensor_index(math.atan2(d.y, d.x), body.angle, self.touch_sensors)
+            out.append(TouchEvent(self.time, rid, sensor, "wall", h.shape.wall_index))
         return out
 
     def walls_near(self, point: Point, distance: float) -> Iterable[int]:

@@ -59,11 +59,6 @@ def test_wall_touch_fires_once_on_the_facing_sensor(R, heading, wall, direction,
     assert w.angle(1) == pytest.approx(heading)  # contacts do not spin a wheeled robot
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "World.set_velocity overwrites the solver's contact response every step, so a body commanded "
-    "at DiscRobot.max_speed (0.8 R/step) into a wall penetrates ~0.6 R at first contact and then "
-    "passes straight through the zero-thickness segment (contrary to disc.py's '0.8 R per step "
-    "never does' and world.py's slop comment)."))
 @pytest.mark.parametrize("R", RADII)
 @pytest.mark.parametrize("heading, wall, direction, sensor", WALL_CASES)
 def test_wall_stops_a_body_pushed_at_max_speed(R, heading, wall, direction, sensor):
@@ -73,10 +68,6 @@ def test_wall_stops_a_body_pushed_at_max_speed(R, heading, wall, direction, sens
     assert closest >= 0.9 * R
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "Even well below max speed the body sinks into the wall: re-commanding the velocity each "
-    "step leaves a steady-state penetration of about 2 x the per-step travel (0.25 R/step -> "
-    "centre ~0.51 R from the wall), far beyond the 2 % collision slop."))
 @pytest.mark.parametrize("R", RADII)
 def test_wall_penetration_stays_within_slop_at_moderate_speed(R):
     _, closest, _ = _push_into_wall(R, 0.0, ((10 * R, -5 * R), (10 * R, 5 * R)), (1.0, 0.0), 0.25)
@@ -164,3 +155,18 @@ def test_sensor_index_examples():
     assert sensor_index(0.0, math.pi / 2, 8) == 6
     assert sensor_index(math.pi, 0.0, 8) == 4
     assert sensor_index(-math.pi / 4, 0.0, 8) == 7
+
+
+@pytest.mark.parametrize("R", RADII)
+def test_parked_robot_holds_off_a_driver_pushed_at_max_speed(R):
+    w = World([], R, touch_sensors=N_SENSORS)
+    disc = DiscRobot(R)
+    w.add_robot(1, *disc.build((0.0, 0.0), 0.0))
+    w.add_robot(2, *disc.build((10 * R, 0.0), 0.0))
+    w.set_driven(1, True)
+    closest = math.inf
+    for _ in range(200):
+        w.set_velocity(1, disc.max_speed(w.dt), 0.0)
+        w.step()
+        closest = min(closest, math.dist(w.position(1), w.position(2)))
+    assert closest >= 1.9 * R

@@ -292,6 +292,9 @@ class CoveragePlanner:
         if isinstance(item, EdgeItem):
             if item.b not in self.b[item.a]:
                 return False
+            if self.rules == "thesis" and self._thesis_obstacle(item.a, item.b, item.side):
+                self.closed.add(item)  # its robots have touched a wall since it was queued
+                return False
             return item.side in uncovered_sides(self.b, item.a, item.b)
         if item.node not in self.slots:
             return False

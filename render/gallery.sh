@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Re-render the README gallery (small GIFs + final PNGs) into this folder:
+#   bash render/gallery.sh
+set -euo pipefail
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+source "$HERE/../scripts/setup.sh"
+SW="$ROOT/.venv/bin/swarmphys"
+cd "$HERE"
+# scenario                           output                   options
+"$SW" run rect-25x20                 --out rect-25x20.gif        --every 6  --fps 15 --quiet
+"$SW" run rect-25x20 --rules thesis  --out rect-25x20-thesis.gif --every 6  --fps 15 --quiet
+"$SW" run sim_006                    --out sim_006.gif           --every 24 --fps 15 --quiet
+"$SW" run ../tests/floors/pillars.toml --out pillars.gif         --every 16 --fps 15 --quiet
+"$SW" run sb                         --out sb.gif                --every 40 --fps 15 --quiet || true  # narrow passages

@@ -1,0 +1,355 @@
+"""Tests of placement rules, the controller's goals, the push along a path, and the planner's
+termination and frame independence."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from swarmphys.algorithms.coverage import CoveragePlanner, EdgeItem, GapItem, Outcome
+from swarmphys.algorithms.placement import (
+    CORNER_ANGLE,
+    ApexDrive,
+    BisectorDrive,
+    RayDrive,
+    RaysMeet,
+    edge_drive_swarmphys,
+    edge_drive_thesis,
+)
+from swarmphys.algorithms.rips import fence_sides
+from swarmphys.bodies.disc import DiscRobot
+from swarmphys.controller import Controller
+from swarmphys.scenario import CoverageParams, RobotSpec, Scenario
+from swarmphys.simulation import Simulation
+from swarmphys.world import World
+
+R = 0.1
+R_V = 5.0
+MARGIN = 0.97
+
+
+def bearings(pos, r, heading=None):
+    """{i: {j: bearing of j in i's frame}} for every pair closer than r."""
+    heading = heading or {}
+    out = {i: {} for i in pos}
+    for i, (xi, yi) in pos.items():
+        for j, (xj, yj) in pos.items():
+            if i != j and math.hypot(xj - xi, yj - yi) < r:
+                out[i][j] = math.atan2(yj - yi, xj - xi) - heading.get(i, 0.0)
+    return out
+
+
+def controller(visibility: float = R_V) -> Controller:
+    return Controller(World([], R), DiscRobot(R), visibility, margin=MARGIN)
+
+
+def cross(o, a, b) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def ang_diff(a: float, b: float) -> float:
+    """a - b wrapped to [-pi, pi)."""
+    return (a - b + math.pi) % (2 * math.pi) - math.pi
+
+
+HEADS = {1: 0.8, 2: -2.2, 3: 2.9}
+
+
+# -- thesis rule: 60 degrees off an isolated edge ------------------------------------------------
+
+@pytest.mark.parametrize("side", [1, -1])
+@pytest.mark.parametrize("d", [1.0, 3.0, 4.5])
+@pytest.mark.parametrize("heads", [{}, HEADS], ids=["aligned", "rotated"])
+def test_thesis_isolated_edge_gives_equilateral_apex(side, d, heads):
+    pos = {1: (1.0, 2.0), 2: (1.0 + d * math.cos(0.4), 2.0 + d * math.sin(0.4))}
+    b = bearings(pos, R_V, heads)
+    drive = edge_drive_thesis(b, 1, 2, side)
+    assert isinstance(drive, RaysMeet)
+    assert (drive.i, drive.j) == (1, 2)
+    assert ang_diff(drive.bearing_i, b[1][2]) == pytest.approx(side * math.pi / 3)
+    assert ang_diff(drive.bearing_j, b[2][1]) == pytest.approx(-side * math.pi / 3)
+    g = controller().goal(drive, pos, {k: heads.get(k, 0.0) for k in pos})
+    assert math.dist(g, pos[1]) == pytest.approx(d)
+    assert math.dist(g, pos[2]) == pytest.approx(d)
+    assert math.copysign(1, cross(pos[1], pos[2], g)) == side
+
+
+# -- a neighbouring fence edge at 90 degrees: bisect ---------------------------------------------
+
+D = 4.0  # D < R_V < D * sqrt 2: the two legs are edges, the far ends do not see each other
+CORNERS = [
+    # (positions, side, vertex of the wedge, edge end, other end)
+    pytest.param({1: (0.0, 0.0), 2: (D, 0.0), 3: (0.0, D)}, 1, 1, 2, 3, id="wedge-at-i"),
+    pytest.param({1: (0.0, 0.0), 2: (D, 0.0), 3: (D, D)}, 1, 2, 1, 3, id="wedge-at-j"),
+    pytest.param({1: (0.0, 0.0), 2: (D, 0.0), 3: (0.0, -D)}, -1, 1, 2, 3, id="wedge-at-i-right"),
+]
+
+
+@pytest.mark.parametrize("pos, side, v, e, k", CORNERS)
+@pytest.mark.parametrize("heads", [{}, HEADS], ids=["aligned", "rotated"])
+def test_thesis_rule_halves_a_right_angle(pos, side, v, e, k, heads):
+    b = bearings(pos, R_V, heads)
+    assert k not in b[e]
+    drive = edge_drive_thesis(b, 1, 2, side)
+    assert isinstance(drive, RaysMeet)
+    off_i = ang_diff(drive.bearing_i, b[1][2])
+    off_j = ang_diff(drive.bearing_j, b[2][1])
+    # theta_jk / 2 = 45 deg at the wedge's vertex, the default 60 deg at the other end.
+    expect_i = math.pi / 4 if v == 1 else math.pi / 3
+    expect_j = math.pi / 4 if v == 2 else math.pi / 3
+    assert off_i == pytest.approx(side * expect_i)
+    assert off_j == pytest.approx(-side * expect_j)
+
+
+@pytest.mark.parametrize("pos, side, v, e, k", CORNERS)
+@pytest.mark.parametrize("heads", [{}, HEADS], ids=["aligned", "rotated"])
+def test_swarmphys_rule_bisects_a_right_angle(pos, side, v, e, k, heads):
+    b = bearings(pos, R_V, heads)
+    drive = edge_drive_swarmphys(b, 1, 2, side)
+    assert isinstance(drive, BisectorDrive)
+    assert (drive.i, drive.j, drive.k) == (v, e, k)
+    ctl = controller()
+    g = ctl.goal(drive, pos, {n: heads.get(n, 0.0) for n in pos})
+    # On the bisector of e-v-k ...
+    pv, pe, pk = pos[v], pos[e], pos[k]
+    a_g = math.atan2(g[1] - pv[1], g[0] - pv[0])
+    a_e = math.atan2(pe[1] - pv[1], pe[0] - pv[0])
+    a_k = math.atan2(pk[1] - pv[1], pk[0] - pv[0])
+    assert abs(ang_diff(a_g, a_e)) == pytest.approx(math.pi / 4)
+    assert abs(ang_diff(a_g, a_k)) == pytest.approx(math.pi / 4)
+    # ... inside the wedge (not on the reflex side) ...
+    assert cross(pv, pe, g) * cross(pv, pe, pk) > 0
+    # ... within reach of all three, and as far out as the links allow.
+    dists = [math.dist(g, pos[n]) for n in (v, e, k)]
+    assert max(dists) <= ctl.reach + 1e-9
+    assert max(dists) == pytest.approx(MARGIN * R_V)
+
+
+@pytest.mark.parametrize("wedge_deg, bisect", [(110.0, True), (119.0, True), (121.0, False), (150.0, False)])
+def test_swarmphys_bisects_only_wedges_below_120_degrees(wedge_deg, bisect):
+    w = math.radians(wedge_deg)
+    pos = {1: (0.0, 0.0), 2: (3.0, 0.0), 3: (3.0 * math.cos(w), 3.0 * math.sin(w))}
+    b = bearings(pos, 4.0)
+    assert 3 not in b[2]
+    drive = edge_drive_swarmphys(b, 1, 2, 1)
+    assert isinstance(drive, BisectorDrive if bisect else ApexDrive)
+    assert CORNER_ANGLE == pytest.approx(math.radians(120.0))
+
+
+# -- swarmphys apex: at the edge of visibility ---------------------------------------------------
+
+@pytest.mark.parametrize("side", [1, -1])
+@pytest.mark.parametrize("d", [0.5, 2.0, 4.5])
+@pytest.mark.parametrize("heads", [{}, HEADS], ids=["aligned", "rotated"])
+def test_swarmphys_isolated_edge_apex_is_at_margin_times_range(side, d, heads):
+    pos = {1: (-1.0, 0.5), 2: (-1.0 + d * math.cos(2.0), 0.5 + d * math.sin(2.0))}
+    b = bearings(pos, R_V, heads)
+    drive = edge_drive_swarmphys(b, 1, 2, side)
+    assert drive == ApexDrive(1, 2, side)
+    ctl = controller()
+    g = ctl.goal(drive, pos, {k: heads.get(k, 0.0) for k in pos})
+    assert math.dist(g, pos[1]) == pytest.approx(MARGIN * R_V)
+    assert math.dist(g, pos[2]) == pytest.approx(MARGIN * R_V)
+    assert math.copysign(1, cross(pos[1], pos[2], g)) == side
+
+
+def test_ray_drive_goal_follows_the_robot_frame():
+    ctl = controller()
+    pos = {1: (2.0, 3.0)}
+    for heading in (0.0, 1.0, -2.5):
+        g = ctl.goal(RayDrive(1, math.pi / 2 - heading), pos, {1: heading})
+        assert g == pytest.approx((2.0, 3.0 + MARGIN * R_V))
+
+
+def test_goals_do_not_depend_on_headings():
+    pos = {1: (0.0, 0.0), 2: (D, 0.0), 3: (0.0, D)}
+    ctl = controller()
+    heads = [{}, HEADS, {1: -3.0, 2: 0.1, 3: 5.0}]
+    for rule in (edge_drive_thesis, edge_drive_swarmphys):
+        for i, j, side in [(1, 2, 1), (1, 2, -1), (1, 3, 1), (1, 3, -1)]:
+            goals = []
+            for h in heads:
+                drive = rule(bearings(pos, R_V, h), i, j, side)
+                goals.append(ctl.goal(drive, pos, {n: h.get(n, 0.0) for n in pos}))
+            for g in goals[1:]:
+                assert g == pytest.approx(goals[0], abs=1e-9)
+
+
+# -- simulation ------------------------------------------------------------------------------
+
+def room(a: float, b: float, rules: str = "swarmphys", radius: float = 0.15, r_v: float = 2.0) -> Scenario:
+    return Scenario(name="t", boundary=((0.0, 0.0), (a, 0.0), (a, b), (0.0, b)),
+                    base_stations=((a / 2, b / 2),), robot=RobotSpec(radius, r_v),
+                    coverage=CoverageParams(rules=rules))
+
+
+@pytest.mark.parametrize("rules", ["swarmphys", "thesis"])
+def test_push_moves_every_robot_on_the_path_one_slot(rules):
+    scn = room(10.0, 6.0, rules)
+    radius = scn.robot.radius
+    sim = Simulation(scn)
+    checked = 0
+    for _ in range(200):
+        exp = sim.planner.next_expansion()
+        if exp is None:
+            break
+        path = exp.path
+        before = dict(sim.robot_at)
+        pos_before = dict(sim.slot_pos)
+        accepted = sim.cycle(exp)
+        if not accepted:
+            assert sim.robot_at == before  # a rejected drive changes no slot
+            continue
+        new = set(sim.robot_at) - set(before)
+        assert len(new) == 1
+        (new_slot,) = new
+        if path[-1] in sim.bases:  # a fresh robot drove out of the base station
+            assert sim.robot_at[path[-1]] == before[path[-1]]
+            assert sim.robot_at[new_slot] not in before.values()
+        else:
+            assert sim.robot_at[new_slot] == before[path[-1]]  # the driver took the new slot
+        if len(path) < 3:
+            continue
+        checked += 1
+        base = path[0]
+        assert base in sim.bases
+        assert sim.robot_at[base] == before[base]  # the base robot stays
+        assert sim.robot_at[path[1]] not in before.values()  # a new robot left the base
+        assert sim.robot_at[path[1]] not in sim.base_robots
+        for k in range(2, len(path)):
+            assert sim.robot_at[path[k]] == before[path[k - 1]]
+        for k in range(1, len(path)):
+            rid = sim.robot_at[path[k]]
+            assert sim.slot_of[rid] == path[k]
+            assert math.dist(sim.world.position(rid), pos_before[path[k]]) <= 0.05 * radius
+        # Slot <-> robot maps stay a bijection.
+        assert len(set(sim.robot_at.values())) == len(sim.robot_at)
+        assert all(sim.slot_of[r] == s for s, r in sim.robot_at.items())
+    assert checked >= 1, "no accepted push along a path of >= 3 slots occurred"
+
+
+@pytest.mark.parametrize("rules, size", [("swarmphys", (6.0, 4.0)), ("thesis", (6.0, 4.0)),
+                                         ("swarmphys", (10.0, 6.0))])
+def test_coverage_terminates_and_never_repeats_an_item(rules, size):
+    sim = Simulation(room(*size, rules))
+    planner = sim.planner
+    tried = []
+    for _ in range(500):
+        exp = planner.next_expansion()
+        if exp is None:
+            break
+        assert isinstance(exp.item, (EdgeItem, GapItem))
+        assert exp.item not in planner.closed
+        # The path is a shortest path from a base station to the driver.
+        path = exp.path
+        assert path[0] in planner.bases
+        assert len(path) - 1 == planner.hop[path[-1]]
+        assert all(path[k + 1] in planner.b[path[k]] for k in range(len(path) - 1))
+        tried.append(exp.item)
+        sim.cycle(exp)
+    else:
+        pytest.fail("coverage did not terminate within 500 cycles")
+    assert len(tried) > 0
+    assert len(tried) == len(set(tried))
+    assert set(tried) <= planner.closed
+    assert planner.open_items() == 0
+    assert planner.next_expansion() is None  # the verdict is stable
+
+
+def test_accepts_rules():
+    sw, th = CoveragePlanner("swarmphys"), CoveragePlanner("thesis")
+    for status in ("arrived", "sight"):
+        assert sw.accepts(Outcome(status, True)) and th.accepts(Outcome(status, True))
+    for status in ("wall", "robot", "stuck"):
+        assert not sw.accepts(Outcome(status, True))
+        assert th.accepts(Outcome(status, True))
+    for status in ("arrived", "wall"):
+        assert not sw.accepts(Outcome(status, False)) and not th.accepts(Outcome(status, False))
+    with pytest.raises(ValueError):
+        CoveragePlanner("nope")
+
+
+# -- frame independence of the planner -------------------------------------------------------
+
+LAYOUT = {  # a triangle strip with a tail and a lone spur: edges, triangles and gaps
+    1: (0.0, 0.0), 2: (1.0, 0.0), 3: (0.5, 0.85), 4: (1.5, 0.85), 5: (2.5, 0.85), 6: (-1.0, 0.0),
+}
+
+
+def _planner_from(b, rules):
+    p = CoveragePlanner(rules, seed=3)
+    slots = [p.new_slot(base=(k == 1)) for k in sorted(b)]
+    assert slots == sorted(b)
+    p.observe(b)
+    return p
+
+
+def _all_items(p):
+    out = []
+    while (exp := p.next_expansion()) is not None:
+        out.append(exp.item)
+        p.close(exp.item)
+    return out
+
+
+@pytest.mark.parametrize("rules", ["swarmphys", "thesis"])
+def test_planner_fence_and_choices_do_not_depend_on_headings(rules):
+    frames = [{}, {1: 0.7, 2: -1.9, 3: 3.0, 4: 2.2, 5: -0.4, 6: 5.5},
+              {k: -k * 1.3 for k in LAYOUT}]
+    fences, kinds, sequences = [], [], []
+    for h in frames:
+        b = bearings(LAYOUT, 1.2, h)
+        p = _planner_from(b, rules)
+        fences.append(fence_sides(p.b))
+        kinds.append(p.edge_kinds())
+        sequences.append(_all_items(p))
+    assert len(fences[0]) > 0 and len(sequences[0]) > 0
+    assert all(f == fences[0] for f in fences)
+    assert all(k == kinds[0] for k in kinds)
+    assert all(s == sequences[0] for s in sequences)
+
+
+def test_simulation_fence_unchanged_when_every_robot_turns():
+    sim = Simulation(room(10.0, 6.0))
+    for _ in range(25):
+        exp = sim.planner.next_expansion()
+        if exp is None:
+            break
+        sim.cycle(exp)
+    slots = list(sim.robot_at)
+    assert len(slots) >= 5
+    fence = fence_sides(sim.planner.b)
+    old = {s: dict(v) for s, v in sim.planner.b.items()}
+    turn = {}
+    for k, s in enumerate(slots):
+        rid = sim.robot_at[s]
+        turn[s] = 0.9 * k - 2.0
+        sim.world.set_angle(rid, sim.world.angle(rid) + turn[s])
+    sim._observe(slots)
+    assert fence_sides(sim.planner.b) == fence
+    assert {s: set(v) for s, v in sim.planner.b.items()} == {s: set(v) for s, v in old.items()}
+    for s, view in sim.planner.b.items():
+        for n, x in view.items():
+            assert ang_diff(x, old[s][n] - turn[s]) == pytest.approx(0.0, abs=1e-9)
+
+
+# -- consequences of the wall-penetration bug (see tests/test_world.py) -----------------------
+
+@pytest.mark.parametrize("radius", [0.025, 0.25, 2.5])
+def test_drive_stopped_by_a_wall_is_parked_clear_of_it(radius):
+    w = World([((10 * radius, -5 * radius), (10 * radius, 5 * radius))], radius)
+    disc = DiscRobot(radius)
+    w.add_robot(1, *disc.build((0.0, 0.0), 0.0))
+    res = Controller(w, disc, 40 * radius).test_drive(1, (20 * radius, 0.0), [])
+    assert res.status == "wall" and res.wall_sensors == (0,)
+    assert not w.is_driven(1)
+    assert 10 * radius - w.position(1)[0] >= 0.9 * radius
+
+
+def test_thesis_coverage_keeps_robots_out_of_walls():
+    from swarmphys.simulation import run_coverage
+
+    scn = room(6.0, 4.0, "thesis", radius=0.1)
+    res = run_coverage(scn)
+    assert res.complete
+    assert res.metrics["min_wall_clearance"] >= 0.9 * scn.robot.radius
