@@ -10,7 +10,7 @@ Table 2 takes the final robot positions of some of those runs and times the phys
 (b) a bare default `pymunk.Space()` where every robot is a DYNAMIC circle (no sleeping),
 (c) the same bare space with sleeping enabled (sleep_time_threshold = 0.5), for reference.
 
-    .venv/bin/python benchmarks/scale.py                 # all four floors (~3 min on 2 cores)
+    .venv/bin/python benchmarks/scale.py                 # all four floors (~4 min on 2 cores)
     .venv/bin/python benchmarks/scale.py --quick         # the two small floors only
     .venv/bin/python benchmarks/scale.py --sizes 50,3000 --baseline-max 300
 """
@@ -181,7 +181,7 @@ def time_steps(build, steps: int, warmup: int, repeats: int) -> tuple[float, obj
 
 
 PHYS_HEAD = ("| floor | robots | moving k | ours ms/step | bare ms/step | bare/ours | "
-             "bare+sleep ms/step | bare+sleep/ours | awake at end (sleep) |")
+             "bare+sleep ms/step | bare+sleep/ours | awake at end (sleep) | touches (ours) |")
 
 
 def physics_rows(floor: Floor, result, ks: list[int], steps: int, warmup: int, repeats: int) -> list[str]:
@@ -195,13 +195,14 @@ def physics_rows(floor: Floor, result, ks: list[int], steps: int, warmup: int, r
         setup = PhysicsSetup(positions, scn.walls(), movers_near(positions, centre, min(k, len(positions))),
                              (speed * math.cos(a), speed * math.sin(a)))
         log(f"[scale] physics {floor.label}: {len(positions)} robots, k={k} ... ", end="")
-        ours, _ = time_steps(lambda: build_ours(setup), steps, warmup, repeats)
+        ours, world = time_steps(lambda: build_ours(setup), steps, warmup, repeats)
+        touches = len(world.drain_touches())  # contacts begun during warm-up and timed steps
         bare, _ = time_steps(lambda: build_bare(setup, False), steps, warmup, repeats)
         sleep, space = time_steps(lambda: build_bare(setup, True), steps, warmup, repeats)
         awake = sum(1 for b in space.bodies if not b.is_sleeping)
         log(f"ours {ours:.3f} ms, bare {bare:.3f} ms, bare+sleep {sleep:.3f} ms")
         rows.append(f"| {floor.label} | {len(positions)} | {k} | {ours:.4f} | {bare:.4f} | {bare / ours:.1f}x | "
-                    f"{sleep:.4f} | {sleep / ours:.1f}x | {awake} |")
+                    f"{sleep:.4f} | {sleep / ours:.1f}x | {awake} | {touches} |")
     return rows
 
 

@@ -98,9 +98,14 @@ class Controller:
 
     # -- driving ------------------------------------------------------------------------------
     def test_drive(self, rid: int, target: Point, keep: list[Point], release: Point | None = None,
-                   max_steps: int | None = None) -> DriveResult:
-        """Drive one robot straight to target; stop at the first wall or robot contact, when a
-        link to a `keep` point is about to lose line of sight, or when it stops progressing."""
+                   max_steps: int | None = None, keep_all: bool = False) -> DriveResult:
+        """Drive one robot straight to target; stop at the first wall or robot contact, when its
+        last link to the `keep` points is about to break, or when it stops progressing.
+
+        Losing one of two links is not a stop: a wall corner hides one end of the edge, and the
+        region behind the corner is exactly where a robot is needed (the other link holds it).
+        `keep_all` stops at the first link lost instead, as the thesis's test drive does (8.1.4).
+        """
         w = self.world
         start = w.position(rid)
         w.set_driven(rid, True)
@@ -116,8 +121,9 @@ class Controller:
                 break
             v = self.robot.velocity_toward(p, target, w.dt)
             nxt = (p[0] + v[0] * w.dt, p[1] + v[1] * w.dt)
-            if any(not w.line_of_sight(nxt, q) or math.dist(nxt, q) >= self.visibility for q in keep):
-                status = "sight"
+            held = [w.line_of_sight(nxt, q) and math.dist(nxt, q) < self.visibility for q in keep]
+            if keep and not (all(held) if keep_all else any(held)):
+                status = "sight"  # a link (keep_all) or the last link is about to break
                 break
             w.set_velocity(rid, *v)
             press = w.pressed(rid)
@@ -126,7 +132,7 @@ class Controller:
                 walls = (press.sensor,) if press.kind == "wall" else ()
                 break
             if release is not None and math.dist(p, release) > 2.2 * self.robot.radius:
-                w.set_group(rid, 0)
+                w.set_passes_bases(rid, False)
                 release = None
             w.step()
             self.hook()
@@ -173,7 +179,7 @@ class Controller:
                     continue
                 w.set_velocity(rid, *self.robot.velocity_toward(p, tgt, w.dt))
                 if rid in release and math.dist(p, release[rid]) > 2.2 * self.robot.radius:
-                    w.set_group(rid, 0)
+                    w.set_passes_bases(rid, False)
                     del release[rid]
             if active:
                 w.step()
@@ -182,7 +188,7 @@ class Controller:
             w.set_driven(rid, False)
         for rid in release:
             if math.dist(w.position(rid), release[rid]) > 2.2 * self.robot.radius:
-                w.set_group(rid, 0)
+                w.set_passes_bases(rid, False)
         w.drain_touches()
         return arrived
 

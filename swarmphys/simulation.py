@@ -25,8 +25,6 @@ from .world import World
 
 __all__ = ["CoverageResult", "Robot", "run_coverage", "Simulation"]
 
-BASE_GROUP = 1  # robots leaving a base station do not collide with it
-
 
 @dataclass(frozen=True)
 class Robot:
@@ -94,18 +92,21 @@ class Simulation:
         self._coverage_now = math.nan
         for p in scn.base_stations:
             slot = self.planner.new_slot(base=True)
-            rid = self._spawn(p)
-            self.world.set_group(rid, BASE_GROUP)
+            rid = self._spawn(p, base=True)
             self.base_robots.add(rid)
             self._assign(slot, rid)
             self.bases[slot] = p
         self._observe(list(self.bases))
 
     # -- bookkeeping ---------------------------------------------------------------------------
-    def _spawn(self, p: tuple[float, float]) -> int:
+    def _spawn(self, p: tuple[float, float], base: bool = False) -> int:
+        """A new robot at a base station; it passes through the base robot until clear of it."""
         rid = self.next_id
         self.next_id += 1
-        self.world.add_robot(rid, *self.disc.build(p, float(self.rng.uniform(-math.pi, math.pi))))
+        self.world.add_robot(rid, *self.disc.build(p, float(self.rng.uniform(-math.pi, math.pi))),
+                             base=base)
+        if not base:
+            self.world.set_passes_bases(rid, True)
         self.deployed += 1
         return rid
 
@@ -147,24 +148,25 @@ class Simulation:
         heading = {s: self.world.angle(self.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
         if from_base:
             driver = self._spawn(self.bases[driver_slot])
-            self.world.set_group(driver, BASE_GROUP)
         else:
             driver = self.robot_at[driver_slot]
         goal = self.controller.goal(exp.drive, where, heading)
         keep = [where[k] for k in exp.keep]
         self.moving = {driver}
         t0 = time.perf_counter()
-        res = self.controller.test_drive(driver, goal, keep, release=self.bases.get(driver_slot))
+        res = self.controller.test_drive(driver, goal, keep, release=self.bases.get(driver_slot),
+                                         keep_all=self.planner.rules == "thesis")
         outcome = Outcome(res.status, res.travelled >= 4.0 * self.scn.robot.radius,
                           tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors))
         accepted = self.planner.accepts(outcome)
-        self.planner.close(exp.item)
         if not accepted:
+            self.planner.reject(exp.item, outcome)
             self.rejected += 1
             self._go_back(driver, driver_slot, from_base)
             self.timers.physics += time.perf_counter() - t0
             self.moving = set()
             return False
+        self.planner.close(exp.item)
         new_slot = self.planner.new_slot()
         self._assign(new_slot, driver)
         changed = [new_slot]
@@ -198,7 +200,6 @@ class Simulation:
         """
         base = path[0]
         newcomer = self._spawn(self.bases[base])
-        self.world.set_group(newcomer, BASE_GROUP)
         movers = [newcomer] + [self.robot_at[s] for s in path[1:-1]]
         dest = list(path[1:])
         targets = {r: self.slot_pos[d] for r, d in zip(movers, dest)}

@@ -18,8 +18,10 @@ Point = tuple[float, float]
 
 WALL = 1  # collision type and filter category of wall segments
 ROBOT = 2  # collision type and filter category of robot bodies
+BASE = 4  # filter category of base-station robots (robots leaving a base pass through it)
+_ALL = WALL | ROBOT | BASE
 _WALLS_ONLY = pymunk.ShapeFilter(mask=WALL)
-_ROBOTS_ONLY = pymunk.ShapeFilter(mask=ROBOT)
+_ROBOTS_ONLY = pymunk.ShapeFilter(mask=ROBOT | BASE)
 
 
 @dataclass(frozen=True)
@@ -74,20 +76,24 @@ class World:
         space.on_collision(ROBOT, ROBOT, begin=self._on_robot_robot)
 
     # -- bodies ---------------------------------------------------------------------------
-    def add_robot(self, rid: int, body: pymunk.Body, shape: pymunk.Shape) -> None:
-        """Add a robot body (built by a body kind in swarmphys.bodies) under id rid."""
+    def add_robot(self, rid: int, body: pymunk.Body, shape: pymunk.Shape, base: bool = False) -> None:
+        """Add a robot body (built by a body kind in swarmphys.bodies) under id rid (>= 1);
+        `base` marks a base-station robot, which robots emerging from it pass through."""
         if rid in self._bodies:
             raise KeyError(f"robot {rid} already exists")
         shape.collision_type = ROBOT
-        shape.filter = pymunk.ShapeFilter(categories=ROBOT)
+        # group = rid: a robot's own queries never see its own shape
+        shape.filter = pymunk.ShapeFilter(group=rid, categories=BASE if base else ROBOT, mask=_ALL)
         shape.robot_id = rid  # type: ignore[attr-defined]
         self.space.add(body, shape)
         self._bodies[rid] = body
 
-    def set_group(self, rid: int, group: int) -> None:
-        """Shapes sharing a non-zero group do not collide (a robot leaving its base station)."""
+    def set_passes_bases(self, rid: int, passes: bool) -> None:
+        """While True the robot does not collide with base-station robots (it is leaving one)."""
         for shape in self._bodies[rid].shapes:
-            shape.filter = pymunk.ShapeFilter(group=group, categories=ROBOT)
+            f = shape.filter
+            shape.filter = pymunk.ShapeFilter(group=f.group, categories=f.categories,
+                                              mask=(WALL | ROBOT) if passes else _ALL)
 
     def remove_robot(self, rid: int) -> None:
         body = self._bodies.pop(rid)
@@ -132,20 +138,19 @@ class World:
 
     def _swept(self, rid: int, body: pymunk.Body, vx: float, vy: float) -> tuple[float, float]:
         shape = next(iter(body.shapes))
-        flt = pymunk.ShapeFilter(group=shape.filter.group, mask=WALL | ROBOT)
+        flt = shape.filter
         p = body.position
         for _ in range(3):
             end = (p.x + vx * self.dt, p.y + vy * self.dt)
             if end == (p.x, p.y):
                 return (0.0, 0.0)
-            first = None
-            for hit in self.space.segment_query(p, end, self._sweep_radius, flt):
-                if hit.shape is shape or hit.normal.x * vx + hit.normal.y * vy >= 0.0:
-                    continue  # itself, or a contact it is moving away from or along
-                if first is None or hit.alpha < first.alpha:
-                    first = hit
+            first = self.space.segment_query_first(p, end, self._sweep_radius, flt)
             if first is None:
                 return (vx, vy)
+            if first.normal.x * vx + first.normal.y * vy >= 0.0:
+                first = self._first_against(p, end, flt, vx, vy)  # it touches what it leaves
+                if first is None:
+                    return (vx, vy)
             self._press(rid, body, first)
             if first.alpha > 1e-9:
                 return (vx * first.alpha, vy * first.alpha)  # stop at the contact: touch fires
@@ -153,6 +158,14 @@ class World:
             dot = n.x * vx + n.y * vy
             vx, vy = vx - dot * n.x, vy - dot * n.y
         return (0.0, 0.0)
+
+    def _first_against(self, p, end, flt, vx: float, vy: float) -> pymunk.SegmentQueryInfo | None:
+        """The nearest hit the motion pushes into (contacts it moves away from or along skipped)."""
+        best = None
+        for hit in self.space.segment_query(p, end, self._sweep_radius, flt):
+            if hit.normal.x * vx + hit.normal.y * vy < 0.0 and (best is None or hit.alpha < best.alpha):
+                best = hit
+        return best
 
     def set_angle(self, rid: int, angle: float) -> None:
         body = self._bodies[rid]

@@ -245,12 +245,18 @@ def test_coverage_terminates_and_never_repeats_an_item(rules, size):
         assert path[0] in planner.bases
         assert len(path) - 1 == planner.hop[path[-1]]
         assert all(path[k + 1] in planner.b[path[k]] for k in range(len(path) - 1))
-        tried.append(exp.item)
+        tried.append((exp.item, path[-1]))
         sim.cycle(exp)
     else:
         pytest.fail("coverage did not terminate within 500 cycles")
     assert len(tried) > 0
+    # An item is tried at most twice: a fence side whose first driver had no room is retried
+    # once from its other end (CoveragePlanner.reject); never twice by the same driver.
     assert len(tried) == len(set(tried))
+    items = [item for item, _ in tried]
+    assert all(items.count(i) <= 2 for i in set(items))
+    assert all(isinstance(i, EdgeItem) for i in set(items) if items.count(i) == 2)
+    tried = items
     assert set(tried) <= planner.closed
     assert planner.open_items() == 0
     assert planner.next_expansion() is None  # the verdict is stable

@@ -99,6 +99,7 @@ class CoveragePlanner:
         self._heap: list[tuple[int, int, int, Item]] = []
         self._queued: set[Item] = set()
         self._gap_dirty: set[int] = set()
+        self._alt: dict[EdgeItem, int] = {}  # fence sides retried from their other end
         self._seq = itertools.count()
         self._ids = itertools.count(1)
         self.cycle = 0
@@ -235,6 +236,8 @@ class CoveragePlanner:
     def _driver(self, item: Item) -> int:
         if isinstance(item, GapItem):
             return item.node
+        if item in self._alt:
+            return self._alt[item]
         return min((item.a, item.b), key=lambda s: (self.hop.get(s, math.inf), s))
 
     def _push(self, item: Item, kind: int = 0) -> None:
@@ -348,6 +351,21 @@ class CoveragePlanner:
 
     def close(self, item: Item) -> None:
         """A tried item stays closed for good (the termination guarantee)."""
+        self.closed.add(item)
+
+    def reject(self, item: Item, outcome: Outcome) -> None:
+        """A drive that did not become a slot closes its item, except that a fence side whose
+        first driver had no room at all is tried once more from its other end: a wall end right
+        beside one robot need not block the other (so each side costs at most two drives).
+        The retry is a swarmphys rule; the thesis rules close the side at once."""
+        if self.rules == "swarmphys" and isinstance(item, EdgeItem) and not outcome.room \
+                and item not in self._alt:
+            first = self._driver(item)
+            other = item.b if first == item.a else item.a
+            if other in self.hop:
+                self._alt[item] = other
+                self._push(item)
+                return
         self.closed.add(item)
 
     # -- what the renderer shows ------------------------------------------------------------
