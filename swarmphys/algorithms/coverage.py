@@ -26,7 +26,8 @@ import numpy as np
 from ..snapshot import EdgeKind
 from .placement import (ApexDrive, BisectorDrive, Drive, RayDrive, RaysMeet,
                         edge_drive_swarmphys, edge_drive_thesis)
-from .rips import angular_gaps, ccw_angle, is_fictitious_exception, uncovered_sides
+from .rips import (angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception,
+                   uncovered_sides)
 
 __all__ = ["EdgeItem", "GapItem", "Expansion", "Outcome", "CoveragePlanner", "RULES"]
 
@@ -219,7 +220,7 @@ class CoveragePlanner:
             item = EdgeItem(a, c, side)
             if item in self.closed or item in self._queued:
                 continue
-            if self.rules == "thesis" and self._thesis_obstacle(a, c, side):
+            if self._is_obstacle(a, c, side):
                 self.closed.add(item)
                 continue
             self._push(item)
@@ -252,12 +253,19 @@ class CoveragePlanner:
         self._bfs_hops()
         self._heap.clear()
         self._queued.clear()
-        self._uncovered.clear()
-        for a, ns in self.b.items():
-            for c in ns:
-                if a < c:
-                    self._classify(a, c)
+        fs = fence_subcomplex(self.b, self._is_obstacle)  # Algorithm 3 over the whole network
+        self._uncovered = {}
+        for a, c, side in sorted(fs.fence | fs.obstacle):
+            self._uncovered[(a, c)] = self._uncovered.get((a, c), ()) + (side,)
+        for a, c, side in sorted(fs.fence):
+            self._push(EdgeItem(a, c, side))
+        self.closed.update(EdgeItem(*o) for o in fs.obstacle)
         self._gap_dirty = set(self.b)
+
+    def _is_obstacle(self, a: int, c: int, side: int) -> bool:
+        """A side tried and found blocked, or (thesis) one whose robots both touch a wall there."""
+        return EdgeItem(a, c, side) in self.closed or \
+            (self.rules == "thesis" and self._thesis_obstacle(a, c, side))
 
     # -- gaps: expansion from {i} in F0 -----------------------------------------------------
     def _gap_items(self, node: int) -> list[GapItem]:
