@@ -144,7 +144,7 @@ class Simulation:
         path = exp.path
         driver_slot = path[-1]
         from_base = driver_slot in self.bases
-        where = dict(self.slot_pos)
+        where = self.slot_pos
         heading = {s: self.world.angle(self.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
         if from_base:
             driver = self._spawn(self.bases[driver_slot])
@@ -186,10 +186,13 @@ class Simulation:
 
     def _go_back(self, driver: int, slot: int, from_base: bool) -> None:
         target = self.bases[slot] if from_base else self.slot_pos[slot]
-        self.controller.move_all({driver: target})
+        arrived = self.controller.move_all({driver: target})[driver]
         if from_base:
             self.world.remove_robot(driver)
             self.deployed -= 1  # it never left the base station for good
+        elif not arrived:  # blocked on the way back: the slot is where the robot now is
+            self._assign(slot, driver)
+            self._observe([slot])
 
     def _push(self, path: tuple[int, ...]) -> list[int]:
         """Every robot on the path moves one slot forward; a new robot leaves the base (8.1.4).

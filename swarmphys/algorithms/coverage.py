@@ -91,7 +91,7 @@ class CoveragePlanner:
         self.incremental = incremental
         self._rng = np.random.default_rng(seed)
         self.b: dict[int, dict[int, float]] = {}  # slot -> {neighbour slot: bearing}
-        self.walls: dict[int, list[tuple[int, float]]] = {}  # slot -> (ref neighbour, offset)
+        self.wall_memory: dict[int, list[tuple[int, float]]] = {}  # slot -> (ref neighbour, offset)
         self.bases: set[int] = set()
         self.hop: dict[int, int] = {}
         self.closed: set[Item] = set()
@@ -110,17 +110,13 @@ class CoveragePlanner:
     def new_slot(self, base: bool = False) -> int:
         sid = next(self._ids)
         self.b[sid] = {}
-        self.walls[sid] = []
+        self.wall_memory[sid] = []
         self._d0[sid] = float(self._rng.uniform(0.0, _TWO_PI))
         if base:
             self.bases.add(sid)
             self.hop[sid] = 0
         self._gap_dirty.add(sid)
         return sid
-
-    @property
-    def slots(self) -> Mapping[int, dict[int, float]]:
-        return self.b
 
     def graph(self) -> nx.Graph:
         g = nx.Graph()
@@ -167,11 +163,11 @@ class CoveragePlanner:
         if not bs:
             return
         ref = min(bs)
-        self.walls[slot] += [(ref, t - bs[ref]) for t in touch_bearings]
+        self.wall_memory[slot] += [(ref, t - bs[ref]) for t in touch_bearings]
 
     def _wall_dirs(self, slot: int) -> list[float]:
         bs = self.b[slot]
-        return [bs[r] + off for r, off in self.walls[slot] if r in bs]
+        return [bs[r] + off for r, off in self.wall_memory[slot] if r in bs]
 
     # -- hop labels (shortest path from the nearest base, 8.1.4) ---------------------------
     def _repair_hops(self, removed: list, added: list, changed: Iterable[int]) -> None:
@@ -290,7 +286,7 @@ class CoveragePlanner:
 
     def _refill_gaps(self) -> None:
         for node in sorted(self._gap_dirty):
-            if node in self.slots:
+            if node in self.b:
                 for item in self._gap_items(node):
                     if item not in self.closed and item not in self._queued:
                         self._push(item, kind=1)
@@ -303,11 +299,11 @@ class CoveragePlanner:
         if isinstance(item, EdgeItem):
             if item.b not in self.b[item.a]:
                 return False
-            if self.rules == "thesis" and self._thesis_obstacle(item.a, item.b, item.side):
-                self.closed.add(item)  # its robots have touched a wall since it was queued
+            if self._is_obstacle(item.a, item.b, item.side):
+                self.closed.add(item)  # (thesis) its robots have touched a wall since it was queued
                 return False
             return item.side in uncovered_sides(self.b, item.a, item.b)
-        if item.node not in self.slots:
+        if item.node not in self.b:
             return False
         return item in self._gap_items(item.node)
 
