@@ -12,6 +12,7 @@ from swarmphys.algorithms.rips import (
     ccw_angle,
     covered_sides,
     fence_sides,
+    fence_subcomplex,
     is_fictitious_exception,
     next_neighbour,
     rips_complex,
@@ -211,3 +212,27 @@ def test_ccw_angle_range():
 ])
 def test_is_fictitious_exception(hi, hj, f, expected):
     assert is_fictitious_exception(hi, hj, f) is expected
+
+
+# -- Algorithm 3: fence and obstacle subcomplexes with exceptions -----------------------------
+
+ROW = {k: (float(k), 0.0) for k in range(5)}  # a file of robots 0-1-2-3-4 along a corridor
+ROW.update({10 + k: (k + 0.5, H) for k in range(4)})  # and a second row: a strip of triangles
+
+
+def test_fence_subcomplex_splits_fence_obstacle_and_exceptions():
+    b = bearings(ROW, 1.01)
+    blocked = {(0, 1, -1), (1, 2, -1)}  # two sides below the strip were tried and blocked
+    plain = fence_subcomplex(b, lambda i, j, s: (i, j, s) in blocked)
+    assert plain.exceptions == frozenset()
+    assert plain.obstacle == frozenset(blocked)
+    assert plain.fence | plain.obstacle == fence_sides(b)  # every uncovered side is in one of them
+    # With hop labels from base 0 and the frontier 4 hops out, the edges whose two ends are at
+    # most f_distance - 2 = 2 hops from the base are fictitious exceptions (8.1.4): not examined.
+    hop = {0: 0, 1: 1, 10: 1, 2: 2, 11: 2, 3: 3, 12: 3, 4: 4, 13: 4}
+    deep = fence_subcomplex(b, lambda i, j, s: (i, j, s) in blocked, hop, f_distance=4)
+    near_base = {(i, j) for i in b for j in b[i] if i < j and hop[i] <= 2 and hop[j] <= 2}
+    assert deep.exceptions == frozenset(near_base)
+    assert deep.obstacle == frozenset()  # both blocked sides lie in the exception zone
+    assert all((i, j) not in near_base for i, j, _ in deep.fence)
+    assert (3, 4, -1) in deep.fence and (12, 13, 1) in deep.fence  # the frontier is still fenced
