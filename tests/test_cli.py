@@ -73,3 +73,16 @@ def test_module_entry_point_runs_from_any_folder(tmp_path: Path) -> None:
                            "--state", "s.json"], cwd=tmp_path, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "s.json").exists()
+
+
+def test_same_seed_same_state_across_processes(tmp_path: Path) -> None:
+    """--seed fixes every random choice, whatever Python's hash seed."""
+    states = []
+    for hash_seed in ("1", "2"):
+        out = tmp_path / f"s{hash_seed}.json"
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        subprocess.run([sys.executable, "-m", "swarmphys", "run", "sim_002", "--seed", "5",
+                        "--no-video", "--quiet", "--state", str(out)], check=True, env=env)
+        states.append(json.loads(out.read_text()))
+    assert states[0]["robots"] == states[1]["robots"]
+    assert states[0]["metrics"]["physics_steps"] == states[1]["metrics"]["physics_steps"]
