@@ -1,11 +1,11 @@
 """Command line: `swarmphys run`, `swarmphys scenarios`. A thin layer over the Python API.
 
-Exit status: 0 coverage complete, 1 ended incomplete, 2 bad input (one message, no traceback).
+Exit status: 0 coverage complete, 1 ended incomplete, 2 bad input (one message, no traceback),
+3 an internal error (reported in one line; nothing is left half-written).
 """
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
@@ -55,14 +55,24 @@ def _progress(quiet: bool):
     return update, bar.close
 
 
+def _writable(option: str, path: Path) -> None:
+    """Refuse an output path before the run rather than after it."""
+    parent = path.resolve().parent
+    if path.is_dir():
+        raise _BadInput(f"{option}: {path}: is a folder, not a file")
+    if not parent.is_dir():
+        raise _BadInput(f"{option}: {path}: folder {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise _BadInput(f"{option}: {path}: folder {parent} is not writable")
+
+
 def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
     if no_video:
         return None
     out = Path(path) if path else Path(f"{name}.mp4")
     if out.suffix.lower() not in VIDEO_EXTS:
         raise _BadInput(f"--out: {out}: unsupported video extension {out.suffix!r} (use .mp4 or .gif)")
-    if out.parent and not out.parent.exists():
-        raise _BadInput(f"--out: {out}: folder {out.parent} does not exist")
+    _writable("--out", out)
     return out
 
 
@@ -73,8 +83,8 @@ def _cmd_run(a: argparse.Namespace) -> int:
     scn = load_scenario(a.scenario, seed=a.seed, radius=a.radius, visibility=a.visibility,
                         max_robots=a.max_robots, rules=a.rules)
     out = _check_out(a.out, scn.name, a.no_video)
-    if a.state and not Path(a.state).resolve().parent.exists():
-        raise _BadInput(f"--state: {a.state}: folder does not exist")
+    if a.state:
+        _writable("--state", Path(a.state))
     update, close_bar = _progress(a.quiet)
     try:
         result = run(scn, video=out, state=a.state, every=a.every, fps=a.fps, progress=update)
@@ -108,6 +118,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ScenarioError, _BadInput) as e:
         print(f"swarmphys: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("swarmphys: interrupted; no output was left half-written", file=sys.stderr)
+        return 130
+    except Exception as e:  # a failure of ours or of the machine, not of the input
+        print(f"swarmphys: internal error: {type(e).__name__}: {e}", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":  # pragma: no cover

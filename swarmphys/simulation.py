@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
 
 import networkx as nx
@@ -20,7 +20,7 @@ from .bodies.disc import DiscRobot
 from .controller import Controller
 from .scenario import Scenario
 from .sensing import Camera
-from .snapshot import EdgeKind, Snapshot
+from .snapshot import Snapshot
 from .world import World
 
 __all__ = ["CoverageResult", "Robot", "run_coverage", "Simulation"]
@@ -185,13 +185,12 @@ class Simulation:
         return True
 
     def _go_back(self, driver: int, slot: int, from_base: bool) -> None:
-        target = self.bases[slot] if from_base else self.slot_pos[slot]
-        arrived = self.controller.move_all({driver: target})[driver]
-        if from_base:
+        if from_base:  # it goes back into its base station (the base robot stands there)
             self.world.remove_robot(driver)
-            self.deployed -= 1  # it never left the base station for good
-        elif not arrived:  # blocked on the way back: the slot is where the robot now is
-            self._assign(slot, driver)
+            self.deployed -= 1
+            return
+        if not self.controller.move_all({driver: self.slot_pos[slot]})[driver]:
+            self._assign(slot, driver)  # blocked on the way back: the slot is where it stopped
             self._observe([slot])
 
     def _push(self, path: tuple[int, ...]) -> list[int]:
@@ -206,16 +205,16 @@ class Simulation:
         movers = [newcomer] + [self.robot_at[s] for s in path[1:-1]]
         dest = list(path[1:])
         targets = {r: self.slot_pos[d] for r, d in zip(movers, dest)}
-        headings = {r: self.world.angle(self.robot_at[d]) if d in self.robot_at else 0.0
-                    for r, d in zip(movers, dest)}
+        headings = {r: self.world.angle(self.robot_at[d]) for r, d in zip(movers, dest)}
         self.moving = set(movers)
         arrived = self.controller.move_all(targets, release={newcomer: self.bases[base]})
         stale = []
         for r, d in zip(movers, dest):
-            self._assign(d, r)
-            if arrived[r]:
+            self.robot_at[d], self.slot_of[r] = r, d
+            if arrived[r]:  # within tolerance of the slot; the slot itself does not drift
                 self.world.set_angle(r, headings[r])
             else:
+                self.slot_pos[d] = self.world.position(r)
                 stale.append(d)
         return stale
 
@@ -261,9 +260,12 @@ def run_coverage(scn: Scenario, *, incremental: bool = True,
         exp = sim.planner.next_expansion()
         sim.timers.planner += time.perf_counter() - t0
         if exp is None:
-            complete = True
+            stranded = sim.planner.stranded()
+            complete = stranded == 0
+            if stranded:
+                reason = f"network split: {stranded} open fence items no base station can reach"
             break
-        if len(sim.robot_at) >= max_robots:
+        if len(sim.robot_at) - len(sim.bases) >= max_robots:
             reason = f"max_robots ({max_robots}) reached with the fence still open"
             break
         if sim.planner.cycle > cycle_cap:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Sequence
 
 import pymunk
 
@@ -172,12 +172,6 @@ class World:
         body.angle = angle
         self.space.reindex_shapes_for_body(body)
 
-    def place(self, rid: int, position: Point) -> None:
-        """Put a parked robot somewhere (spawning at a base station); not for driving."""
-        body = self._bodies[rid]
-        body.position = position
-        self.space.reindex_shapes_for_body(body)
-
     # -- state ----------------------------------------------------------------------------
     def position(self, rid: int) -> Point:
         p = self._bodies[rid].position
@@ -192,9 +186,6 @@ class World:
 
     def robot_ids(self) -> list[int]:
         return list(self._bodies)
-
-    def has_robot(self, rid: int) -> bool:
-        return rid in self._bodies
 
     @property
     def wall_count(self) -> int:
@@ -253,6 +244,3 @@ class World:
             sensor = sensor_index(math.atan2(d.y, d.x), body.angle, self.touch_sensors)
             out.append(TouchEvent(self.time, rid, sensor, "wall", h.shape.wall_index))
         return out
-
-    def walls_near(self, point: Point, distance: float) -> Iterable[int]:
-        return (h.shape.wall_index for h in self.space.point_query(point, distance, _WALLS_ONLY))

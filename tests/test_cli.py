@@ -44,6 +44,8 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
     (["--radius", "-1"], "robot.radius"),
     (["--visibility", "0.3"], "robot.visibility"),
     (["--out", "run.avi"], ".avi"),
+    (["--out", "nowhere/run.mp4"], "does not exist"),
+    (["--state", "."], "is a folder"),
 ])
 def test_bad_options_exit_2(tmp_path: Path, capsys, args, needle) -> None:
     os.chdir(tmp_path)

@@ -359,3 +359,34 @@ def test_thesis_coverage_keeps_robots_out_of_walls():
     res = run_coverage(scn)
     assert res.complete
     assert res.metrics["min_wall_clearance"] >= 0.9 * scn.robot.radius
+
+
+def test_items_cut_off_from_the_base_wait_and_come_back():
+    """A fence side whose robots no base can reach is neither tried nor forgotten: it waits
+    (stranded: the run would end incomplete) and is offered again once the link returns."""
+    chain = {1: (0.0, 0.0), 2: (1.0, 0.0), 3: (2.0, 0.0), 4: (3.0, 0.0)}  # base 1, a file of robots
+    full = bearings(chain, 1.5)
+    p = CoveragePlanner("swarmphys")
+    for s in chain:
+        p.new_slot(base=(s == 1))
+    p.observe(full)
+    cut = {s: {n: x for n, x in v.items() if {s, n} != {1, 2}} for s, v in full.items()}
+    p.observe({1: cut[1], 2: cut[2]})  # the link 1-2 breaks: 2, 3, 4 lose their path
+    seen = []
+    while (exp := p.next_expansion()) is not None:
+        seen.append(exp.item)
+        p.close(exp.item)
+    assert all(2 not in exp_item_slots(i) and 3 not in exp_item_slots(i) for i in seen)
+    far_sides = {EdgeItem(3, 4, 1), EdgeItem(3, 4, -1)}
+    assert p.stranded() >= 2
+    p.observe({1: full[1], 2: full[2]})  # the link returns, seen only at its two ends
+    offered = set()
+    while (exp := p.next_expansion()) is not None:
+        offered.add(exp.item)
+        p.close(exp.item)
+    assert far_sides <= offered
+    assert p.stranded() == 0
+
+
+def exp_item_slots(item) -> set[int]:
+    return {item.a, item.b} if isinstance(item, EdgeItem) else {item.node}

@@ -79,7 +79,7 @@ def test_out_of_robots_is_incomplete_with_reason() -> None:
     m = run_coverage(load_scenario("rect-25x20", max_robots=5)).metrics
     assert not m["complete"]
     assert "max_robots" in m["incomplete_reason"]
-    assert m["robots"] == 5
+    assert m["robots"] == 6  # five emitted, plus the base station robot
 
 
 def test_state_file_round_trip(tmp_path: Path) -> None:

@@ -4,7 +4,8 @@ The planner works on *slots*: the places of the network. A push moves every robo
 path one slot forward, so slots persist while the robots in them change; what a slot has
 learned (which of its sides were tried and found blocked) is handed from the robot that
 leaves it to the one that arrives. That hand-over is what makes termination certain: a side
-tried once stays closed, so every cycle either adds a slot or closes a side for good.
+tried once stays closed, so every cycle either adds a slot or closes an item for good (a fence
+side blocked at once may first be retried from its other end: at most two tries per side).
 
 Incremental by default: only slots whose neighbourhood changed are re-examined, hop labels
 are repaired locally and open fence sides wait in a priority queue, so the work per placed
@@ -24,8 +25,7 @@ import networkx as nx
 import numpy as np
 
 from ..snapshot import EdgeKind
-from .placement import (ApexDrive, BisectorDrive, Drive, RayDrive, RaysMeet,
-                        edge_drive_swarmphys, edge_drive_thesis)
+from .placement import BisectorDrive, Drive, RayDrive, edge_drive_swarmphys, edge_drive_thesis
 from .rips import (angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception,
                    uncovered_sides)
 
@@ -75,7 +75,7 @@ class Outcome:
     """How a drive ended, as the robot's own sensors tell it."""
 
     status: str  # "arrived", "wall", "robot", "sight" (a link was about to break) or "stuck"
-    room: bool  # the body left its start by at least a body length (room for a new robot)
+    room: bool  # the body left its start by at least two diameters (room for a new robot, 7.4)
     wall_touches: tuple[float, ...] = ()  # touch-sensor bearings (driver frame) that hit a wall
 
 
@@ -91,7 +91,7 @@ class CoveragePlanner:
         self.incremental = incremental
         self._rng = np.random.default_rng(seed)
         self.b: dict[int, dict[int, float]] = {}  # slot -> {neighbour slot: bearing}
-        self.wall_memory: dict[int, list[tuple[int, float]]] = {}  # slot -> (ref neighbour, offset)
+        self.wall_memory: dict[int, list[dict[int, float]]] = {}  # slot -> per touch {ref: offset}
         self.bases: set[int] = set()
         self.hop: dict[int, int] = {}
         self.closed: set[Item] = set()
@@ -101,6 +101,7 @@ class CoveragePlanner:
         self._queued: set[Item] = set()
         self._gap_dirty: set[int] = set()
         self._alt: dict[EdgeItem, int] = {}  # fence sides retried from their other end
+        self._stranded: dict[int, set[Item]] = {}  # driver slot cut off from every base -> items
         self._seq = itertools.count()
         self._ids = itertools.count(1)
         self.cycle = 0
@@ -162,20 +163,30 @@ class CoveragePlanner:
         bs = self.b[slot]
         if not bs:
             return
-        ref = min(bs)
-        self.wall_memory[slot] += [(ref, t - bs[ref]) for t in touch_bearings]
+        self.wall_memory[slot] += [{r: t - br for r, br in bs.items()} for t in touch_bearings]
+        for n in bs:  # sides these touches close are obstacles now, not fence
+            a, c = min(slot, n), max(slot, n)
+            for side in uncovered_sides(self.b, a, c):
+                if self._is_obstacle(a, c, side):
+                    self.closed.add(EdgeItem(a, c, side))
 
     def _wall_dirs(self, slot: int) -> list[float]:
         bs = self.b[slot]
-        return [bs[r] + off for r, off in self.wall_memory[slot] if r in bs]
+        out = []
+        for memo in self.wall_memory[slot]:  # each touch, relative to every neighbour it had
+            ref = next((r for r in memo if r in bs), None)
+            if ref is not None:
+                out.append(bs[ref] + memo[ref])
+        return out
 
     # -- hop labels (shortest path from the nearest base, 8.1.4) ---------------------------
     def _repair_hops(self, removed: list, added: list, changed: Iterable[int]) -> None:
         if not self.incremental:
             return
         hop = self.hop
-        if any(a in hop and c in hop and abs(hop[a] - hop[c]) == 1 for a, c in removed):
+        if any(self._orphaned(a, c) for a, c in removed):
             self._bfs_hops()
+            self._requeue_stranded()
             return
         seeds = [s for s in changed if s not in hop] + [x for e in added for x in e]
         for s in seeds:
@@ -190,6 +201,16 @@ class CoveragePlanner:
                 if hop.get(n, math.inf) > hop[s] + 1:
                     hop[n] = hop[s] + 1
                     queue.append(n)
+        if self._stranded:
+            self._requeue_stranded()
+
+    def _orphaned(self, a: int, c: int) -> bool:
+        """Did losing link a-c leave the farther end without a neighbour one hop nearer a base?"""
+        hop = self.hop
+        if a not in hop or c not in hop or abs(hop[a] - hop[c]) != 1:
+            return False
+        child = a if hop[a] > hop[c] else c
+        return not any(hop.get(n) == hop[child] - 1 for n in self.b[child])
 
     def _bfs_hops(self) -> None:
         self.full_recomputes += 1
@@ -239,16 +260,28 @@ class CoveragePlanner:
 
     def _push(self, item: Item, kind: int = 0) -> None:
         d = self._driver(item)
-        if d not in self.hop:
+        if d not in self.hop:  # no path from a base yet: wait until the network reconnects
+            self._stranded.setdefault(d, set()).add(item)
             return
         heapq.heappush(self._heap, (self.hop[d], kind, next(self._seq), item))
         self._queued.add(item)
+
+    def _requeue_stranded(self) -> None:
+        for d in [d for d in self._stranded if d in self.hop]:
+            for item in sorted(self._stranded.pop(d), key=repr):
+                if item not in self.closed and item not in self._queued:
+                    self._push(item, kind=1 if isinstance(item, GapItem) else 0)
+
+    def stranded(self) -> int:
+        """Open items whose robots no base station can reach (the network is split)."""
+        return sum(len(v) for v in self._stranded.values())
 
     def _full_recompute(self) -> None:
         """Baseline: rebuild hops, fence and queue from scratch (cost grows with the swarm)."""
         self._bfs_hops()
         self._heap.clear()
         self._queued.clear()
+        self._stranded.clear()
         fs = fence_subcomplex(self.b, self._is_obstacle)  # Algorithm 3 over the whole network
         self._uncovered = {}
         for a, c, side in sorted(fs.fence | fs.obstacle):
@@ -308,8 +341,9 @@ class CoveragePlanner:
         return item in self._gap_items(item.node)
 
     def next_expansion(self) -> Expansion | None:
-        """The open fence item nearest a base station (ties: first found), or None when the
-        fence is empty: coverage is complete by the algorithm's own verdict."""
+        """The open fence side nearest a base station in hops (ties: first found); when no fence
+        side is open, the lone-direction probes of angular gaps (F0); None when nothing is
+        open: coverage is complete by the algorithm's own verdict (see `stranded`)."""
         self.cycle += 1
         if not self.incremental:
             self._full_recompute()
@@ -321,6 +355,7 @@ class CoveragePlanner:
                     continue
                 d = self._driver(item)
                 if d not in self.hop:
+                    self._stranded.setdefault(d, set()).add(item)
                     continue
                 if self.hop[d] != key:
                     self._push(item, kind)
