@@ -36,6 +36,9 @@ _TWO_PI = 2.0 * math.pi
 # A lone-direction probe is not sent within this angle of a neighbour: the apex probes of the
 # two bounding edges have already looked there (their apex lies 60-90 deg off the edge).
 GAP_EXCLUSION = math.radians(80.0)
+# The thesis expands from {i} in F0 only for a robot not attached to a fence edge, e.g. the end
+# of a single file in a narrow passage (8.1.4): a gap of at least 240 degrees around it.
+THESIS_LONE_GAP = 4.0 * math.pi / 3.0
 
 
 @dataclass(frozen=True, order=True)
@@ -303,6 +306,8 @@ class CoveragePlanner:
         for gap in angular_gaps(self.b, node):
             if gap.start is None:
                 out += [GapItem(node, -1, m) for m in range(self.directions)]
+                continue
+            if self.rules == "thesis" and gap.width < THESIS_LONE_GAP:
                 continue
             m = 1
             while m * step < gap.width - GAP_EXCLUSION:
