@@ -60,6 +60,7 @@ class World:
         space.collision_bias = pow(1.0 - 0.3, 60.0)
         self.space = space
         self._sweep_radius = 0.98 * self.radius  # a touch (within slop) still begins a contact
+        self._contact_distance = 0.99 * self.radius  # closer than this to a shape: in contact (overlapping)
         self._wall_shapes: list[pymunk.Segment] = []
         for k, (a, b) in enumerate(walls):
             seg = pymunk.Segment(space.static_body, a, b, 0.0)
@@ -127,45 +128,73 @@ class World:
         that already touches a wall and pushes on feels it without a new contact beginning."""
         return self._pressed.get(rid)
 
-    def _press(self, rid: int, body: pymunk.Body, hit: pymunk.SegmentQueryInfo) -> None:
-        n = hit.normal  # points from the obstacle toward the robot
-        sensor = sensor_index(math.atan2(-n.y, -n.x), body.angle, self.touch_sensors)
-        other = hit.shape
+    def _press(self, rid: int, body: pymunk.Body, other: pymunk.Shape, n: tuple[float, float]) -> None:
+        sensor = sensor_index(math.atan2(-n[1], -n[0]), body.angle, self.touch_sensors)
         if other.collision_type == WALL:
             self._pressed[rid] = TouchEvent(self.time, rid, sensor, "wall", other.wall_index)
         else:
             self._pressed[rid] = TouchEvent(self.time, rid, sensor, "robot", other.robot_id)
 
+    @staticmethod
+    def _away(other: pymunk.Shape, p: pymunk.Vec2d) -> tuple[float, float]:
+        """Unit vector from the nearest point of `other` (a wall segment or a robot) toward p.
+
+        Computed from the geometry rather than taken from the query, whose normal is not the
+        surface normal when the swept circle starts in contact: sliding along a wall must keep
+        the distance to it exactly.
+        """
+        if isinstance(other, pymunk.Segment):
+            a, b = other.a, other.b
+            ab = b - a
+            t = max(0.0, min(1.0, (p - a).dot(ab) / ab.length_squared)) if ab.length_squared else 0.0
+            q = a + ab * t
+        else:
+            q = other.body.position
+        d = p - q
+        length = d.length
+        return (d.x / length, d.y / length) if length > 0 else (0.0, 0.0)
+
+    def _slide(self, rid: int, body: pymunk.Body, touching: list, vx: float, vy: float) -> tuple[float, float]:
+        """Remove the velocity components pushing into the shapes the body touches (a corner
+        of two walls can take a few passes; wedged, it stops)."""
+        p = body.position
+        normals = [(info.shape, self._away(info.shape, p)) for info in touching]
+        for _ in range(3):
+            pushing = [(sh, n) for sh, n in normals if n[0] * vx + n[1] * vy < -1e-12]
+            if not pushing:
+                return (vx, vy)
+            for sh, n in pushing:
+                self._press(rid, body, sh, n)
+                dot = n[0] * vx + n[1] * vy
+                vx, vy = vx - dot * n[0], vy - dot * n[1]
+        return (0.0, 0.0)
+
     def _swept(self, rid: int, body: pymunk.Body, vx: float, vy: float) -> tuple[float, float]:
+        """Cut (vx, vy) so that this step ends outside every wall and body: first drop the part
+        pushing into what it already touches (it slides), then stop at the first new contact."""
         shape = next(iter(body.shapes))
         flt = shape.filter
         p = body.position
-        for _ in range(3):
-            end = (p.x + vx * self.dt, p.y + vy * self.dt)
-            if end == (p.x, p.y):
-                return (0.0, 0.0)
+        touching = self.space.point_query(p, self._contact_distance, flt)
+        if touching:
+            vx, vy = self._slide(rid, body, touching, vx, vy)
+        end = (p.x + vx * self.dt, p.y + vy * self.dt)
+        if end == (p.x, p.y):
+            return (0.0, 0.0)
+        if touching:  # the first hit may be what it slides along: look past it
+            hits = self.space.segment_query(p, end, self._sweep_radius, flt)
+        else:
             first = self.space.segment_query_first(p, end, self._sweep_radius, flt)
-            if first is None:
-                return (vx, vy)
-            if first.normal.x * vx + first.normal.y * vy >= 0.0:
-                first = self._first_against(p, end, flt, vx, vy)  # it touches what it leaves
-                if first is None:
-                    return (vx, vy)
-            self._press(rid, body, first)
-            if first.alpha > 1e-9:
-                return (vx * first.alpha, vy * first.alpha)  # stop at the contact: touch fires
-            n = first.normal  # already touching: keep only the sliding component
-            dot = n.x * vx + n.y * vy
-            vx, vy = vx - dot * n.x, vy - dot * n.y
-        return (0.0, 0.0)
-
-    def _first_against(self, p, end, flt, vx: float, vy: float) -> pymunk.SegmentQueryInfo | None:
-        """The nearest hit the motion pushes into (contacts it moves away from or along skipped)."""
-        best = None
-        for hit in self.space.segment_query(p, end, self._sweep_radius, flt):
-            if hit.normal.x * vx + hit.normal.y * vy < 0.0 and (best is None or hit.alpha < best.alpha):
-                best = hit
-        return best
+            hits = [first] if first is not None else []
+        best, best_n = None, (0.0, 0.0)
+        for hit in hits:
+            n = self._away(hit.shape, p)
+            if n[0] * vx + n[1] * vy < -1e-12 and (best is None or hit.alpha < best.alpha):
+                best, best_n = hit, n
+        if best is None:
+            return (vx, vy)
+        self._press(rid, body, best.shape, best_n)
+        return (vx * best.alpha, vy * best.alpha)  # stop at the contact: a touch begins there
 
     def set_angle(self, rid: int, angle: float) -> None:
         body = self._bodies[rid]

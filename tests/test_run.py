@@ -2,14 +2,17 @@
 from __future__ import annotations
 
 import json
+import os
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from swarmphys import load_scenario, run_coverage
-from swarmphys.metrics import all_inside, min_pair_gap, wall_distances
+from swarmphys.metrics import all_inside, free_space, min_pair_gap, wall_distances
+from swarmphys.scenario import CoverageParams, RobotSpec, Scenario, validate
 from swarmphys.state import state_dict, write_state
 
 FLOORS = sorted((Path(__file__).parent / "floors").glob("*.toml"))
@@ -103,3 +106,56 @@ def test_state_file_round_trip(tmp_path: Path) -> None:
     assert data["dispatch"] == {}
     assert list(tmp_path.iterdir()) == [path]  # nothing half-written left behind
     assert state_dict(result)["metrics"] == m
+
+
+# Every bundled floor without a narrow passage (sb's are entered too; sa2 is the thesis's own
+# failure case, Fig. 9.5, with openings narrower than r_v + phi).
+BUNDLED = ["rect-25x20", "rect-99x65", "hall-100x60", "sa1", "sa3", "sb", "sc", "s3"]
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_bundled_scenarios_are_covered(name: str) -> None:
+    result = run_coverage(load_scenario(name))
+    m = result.metrics
+    assert m["complete"] and m["coverage_fraction"] >= 0.99 and m["connected"]
+    _assert_physical(result)
+
+
+def test_thesis_failure_case_sa2_is_mostly_covered() -> None:
+    m = run_coverage(load_scenario("sa2")).metrics
+    assert m["complete"] and m["coverage_fraction"] >= 0.95
+
+
+@settings(max_examples=int(os.environ.get("SWARMPHYS_EXAMPLES", "8")), deadline=None)
+@given(w=st.floats(12, 30), h=st.floats(10, 24), pillars=st.lists(
+    st.tuples(st.floats(0.15, 0.85), st.floats(0.15, 0.85), st.floats(0.5, 2.5)), max_size=4),
+    seed=st.integers(0, 1000))
+def test_random_rooms_with_pillars_are_covered(w, h, pillars, seed) -> None:
+    """Floors nobody tuned on: a room with square pillars placed at random (kept off the base)."""
+    base = (w / 2, h / 2)
+    obstacles = []
+    for fx, fy, size in pillars:
+        x, y = fx * w, fy * h
+        if abs(x - base[0]) < size + 1.0 and abs(y - base[1]) < size + 1.0:
+            continue
+        obstacles.append(((x - size / 2, y - size / 2), (x + size / 2, y - size / 2),
+                          (x + size / 2, y + size / 2), (x - size / 2, y + size / 2)))
+    scn = Scenario(name="random", boundary=((0, 0), (w, 0), (w, h), (0, h)), base_stations=(base,),
+                   robot=RobotSpec(0.1, 2.5), obstacles=tuple(obstacles),
+                   coverage=CoverageParams(seed=seed))
+    result = run_coverage(validate(scn))
+    m = result.metrics
+    assert m["complete"], m["incomplete_reason"]
+    # pillars may seal a pocket off: judge coverage on what the base can reach
+    assert m["coverage_fraction"] >= 0.99 * _reachable_fraction(scn)
+    _assert_physical(result)
+
+
+def _reachable_fraction(scn) -> float:
+    """Share of free space connected to the base station through gaps a robot fits through."""
+    from shapely.geometry import Point
+    free = free_space(scn).buffer(-scn.robot.radius)
+    parts = getattr(free, "geoms", [free])
+    reach = [p for p in parts if p.distance(Point(scn.base_stations[0])) < 1e-9]
+    return min(1.0, sum(p.buffer(scn.robot.radius + scn.robot.visibility).intersection(
+        free_space(scn)).area for p in reach) / free_space(scn).area)
