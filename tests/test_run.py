@@ -28,9 +28,9 @@ def _assert_physical(result) -> None:
     assert wall_distances(scn, pos).min() > 0.9 * R, "a body went into a wall"
 
 
-@pytest.mark.parametrize("floor", FLOORS, ids=lambda p: p.stem)
-def test_unseen_floor_is_covered(floor: Path) -> None:
-    result = run_coverage(load_scenario(floor))
+def _assert_covered(source) -> None:
+    """The run ends complete, sees >= 99 % of free space, forms one network, breaks no body."""
+    result = run_coverage(load_scenario(source))
     m = result.metrics
     assert m["complete"], m["incomplete_reason"]
     assert m["coverage_fraction"] >= 0.99
@@ -38,13 +38,15 @@ def test_unseen_floor_is_covered(floor: Path) -> None:
     _assert_physical(result)
 
 
+@pytest.mark.parametrize("floor", FLOORS, ids=lambda p: p.stem)
+def test_unseen_floor_is_covered(floor: Path) -> None:
+    _assert_covered(floor)
+
+
 @pytest.mark.parametrize("name", PEER)
 def test_peer_maps_terminate_covered(name: str) -> None:
     """The public peer livelocks on sim_002/006/008 and stops at 8 robots on sim_005."""
-    result = run_coverage(load_scenario(name))
-    m = result.metrics
-    assert m["complete"] and m["coverage_fraction"] >= 0.99 and m["connected"]
-    _assert_physical(result)
+    _assert_covered(name)
 
 
 def test_sealed_pockets_end_complete_but_report_truth() -> None:
@@ -115,10 +117,7 @@ BUNDLED = ["rect-25x20", "rect-99x65", "hall-100x60", "sa1", "sa3", "sb", "sc", 
 
 @pytest.mark.parametrize("name", BUNDLED)
 def test_bundled_scenarios_are_covered(name: str) -> None:
-    result = run_coverage(load_scenario(name))
-    m = result.metrics
-    assert m["complete"] and m["coverage_fraction"] >= 0.99 and m["connected"]
-    _assert_physical(result)
+    _assert_covered(name)
 
 
 def test_thesis_failure_case_sa2_is_mostly_covered() -> None:
