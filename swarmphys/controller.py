@@ -23,7 +23,7 @@ StepHook = Callable[[], None]
 
 @dataclass(frozen=True)
 class DriveResult:
-    status: str  # arrived | wall | robot | sight | stuck
+    status: str  # arrived | wall | robot | sight | stuck (see Controller.test_drive)
     travelled: float  # straight-line displacement from the start (odometry)
     wall_sensors: tuple[int, ...]  # indices of touch sensors that hit a wall
 
@@ -44,8 +44,9 @@ def _ray_limit(origin: Point, u: tuple[float, float], centre: Point, radius: flo
 
 
 class Controller:
-    """Drives disc robots in a World toward goals; `reach` = margin * r_v is where a link is
-    "about to break" (the test drive of 8.1.4 stops there)."""
+    """Drives disc robots in a World toward goals. `reach` = margin * r_v is where a link is
+    "about to break": the goals of the test drives of 8.1.4 are placed there, and a drive also
+    stops early if a link it must keep would lose line of sight or exceed r_v on the way."""
 
     def __init__(self, world: World, robot: DiscRobot, visibility: float, margin: float = 0.97,
                  hook: StepHook | None = None) -> None:
