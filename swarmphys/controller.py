@@ -138,13 +138,12 @@ class Controller:
             w.step()
             self.hook()
             hits = [t for t in w.drain_touches() if t.robot == rid]
-            if hits and math.dist(w.position(rid), target) <= 0.25 * self.robot.radius:
-                status = "arrived"  # touched something just as it reached its goal
-                walls = tuple(t.sensor for t in hits if t.kind == "wall")
-                break
             if hits:
-                wall_hits = tuple(t.sensor for t in hits if t.kind == "wall")
-                status, walls = ("wall", wall_hits) if wall_hits else ("robot", ())
+                walls = tuple(t.sensor for t in hits if t.kind == "wall")
+                if math.dist(w.position(rid), target) <= 0.25 * self.robot.radius:
+                    status = "arrived"  # touched something just as it reached its goal
+                else:
+                    status = "wall" if walls else "robot"
                 break
             if dist < best - 0.05 * self.robot.radius:
                 best, since = dist, 0

@@ -129,11 +129,7 @@ class World:
         return self._pressed.get(rid)
 
     def _press(self, rid: int, body: pymunk.Body, other: pymunk.Shape, n: tuple[float, float]) -> None:
-        sensor = sensor_index(math.atan2(-n[1], -n[0]), body.angle, self.touch_sensors)
-        if other.collision_type == WALL:
-            self._pressed[rid] = TouchEvent(self.time, rid, sensor, "wall", other.wall_index)
-        else:
-            self._pressed[rid] = TouchEvent(self.time, rid, sensor, "robot", other.robot_id)
+        self._pressed[rid] = self._event(rid, body, -n[0], -n[1], other)  # n points away from it
 
     @staticmethod
     def _away(other: pymunk.Shape, p: pymunk.Vec2d) -> tuple[float, float]:
@@ -231,20 +227,25 @@ class World:
         out, self._touches = self._touches, []
         return out
 
-    def _touch(self, shape: pymunk.Shape, normal: pymunk.Vec2d, kind: str, other: int) -> None:
-        body = shape.body
-        sensor = sensor_index(math.atan2(normal.y, normal.x), body.angle, self.touch_sensors)
-        self._touches.append(TouchEvent(self.time, shape.robot_id, sensor, kind, other))
+    def _event(self, rid: int, body: pymunk.Body, dx: float, dy: float, other: pymunk.Shape) -> TouchEvent:
+        """The touch event of rid's sensor that faces direction (dx, dy), touching `other`."""
+        sensor = sensor_index(math.atan2(dy, dx), body.angle, self.touch_sensors)
+        if other.collision_type == WALL:
+            return TouchEvent(self.time, rid, sensor, "wall", other.wall_index)
+        return TouchEvent(self.time, rid, sensor, "robot", other.robot_id)
+
+    def _touch(self, shape: pymunk.Shape, normal: pymunk.Vec2d, other: pymunk.Shape) -> None:
+        self._touches.append(self._event(shape.robot_id, shape.body, normal.x, normal.y, other))
 
     def _on_robot_wall(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         robot, wall = arbiter.shapes
-        self._touch(robot, arbiter.normal, "wall", wall.wall_index)
+        self._touch(robot, arbiter.normal, wall)
 
     def _on_robot_robot(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         a, b = arbiter.shapes
         n = arbiter.normal  # points from a to b
-        self._touch(a, n, "robot", b.robot_id)
-        self._touch(b, -n, "robot", a.robot_id)
+        self._touch(a, n, b)
+        self._touch(b, -n, a)
 
     # -- queries --------------------------------------------------------------------------
     def line_of_sight(self, a: Point, b: Point) -> bool:
@@ -267,9 +268,5 @@ class World:
         """Touch sensors of rid resting on a wall (within margin * R of contact)."""
         body = self._bodies[rid]
         p = body.position
-        out = []
-        for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY):
-            d = h.point - p
-            sensor = sensor_index(math.atan2(d.y, d.x), body.angle, self.touch_sensors)
-            out.append(TouchEvent(self.time, rid, sensor, "wall", h.shape.wall_index))
-        return out
+        return [self._event(rid, body, h.point.x - p.x, h.point.y - p.y, h.shape)
+                for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY)]
