@@ -20,7 +20,10 @@ def wrap_angle(a: float) -> float:
 
 @dataclass(frozen=True)
 class Perception:
-    """One robot's view: bearing (robot frame, rad, counter-clockwise) of each neighbour id."""
+    """One robot's view: bearing (robot frame, rad, counter-clockwise) of each neighbour id.
+
+    7.2.1 measures theta_ij clockwise; counter-clockwise here is a sign convention only (the
+    side of an edge, eq. of Fig. 8.4, flips with it consistently)."""
 
     robot: int
     bearings: dict[int, float]

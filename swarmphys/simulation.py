@@ -156,6 +156,8 @@ class Simulation:
         t0 = time.perf_counter()
         res = self.controller.test_drive(driver, goal, keep, release=self.bases.get(driver_slot),
                                          keep_all=self.planner.rules == "thesis")
+        # 7.4 asks whether there is "enough space for a new robot" after an impact; the thesis
+        # decides it with its metric impact model, we with the body having moved two diameters.
         outcome = Outcome(res.status, res.travelled >= 4.0 * self.scn.robot.radius,
                           tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors))
         accepted = self.planner.accepts(outcome)

@@ -246,7 +246,11 @@ class CoveragePlanner:
             self._push(item)
 
     def _thesis_obstacle(self, a: int, c: int, side: int) -> bool:
-        """An edge both of whose robots touched a wall on the same side is an obstacle edge."""
+        """An edge both of whose robots touched a wall on the same side is an obstacle edge.
+
+        Fig. 9.1's caption says "obstacle with the same touch sensor"; sensor indices are in each
+        robot's own frame, so two robots' indices cannot be compared: we read it as both robots
+        touching a wall on this side of the edge, each judged against its bearing to the other."""
         ba, bc = self.b[a], self.b[c]
 
         def touched(node: int, other_bearing: float, want: int) -> bool:
