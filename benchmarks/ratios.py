@@ -3,6 +3,7 @@ under both rule sets. Prints a Markdown table.
 
     .venv/bin/python benchmarks/ratios.py [--floors] [--jobs 2] [names...]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -33,13 +34,19 @@ def main() -> None:
     if a.floors:
         sources += [str(p) for p in sorted(FLOORS.glob("*.toml"))]
     jobs = [(s, r) for s in sources for r in ("swarmphys", "thesis")]
-    print("| scenario | rules | complete | robots | area bound | ratio | coverage | cycles | physics steps | wall s |")
+    print(
+        "| scenario | rules | complete | robots | area bound | ratio | coverage | cycles "
+        "| physics steps | wall s |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     with ProcessPoolExecutor(a.jobs) as ex:
         for name, rules, m in ex.map(one, jobs):
-            print(f"| {name} | {rules} | {'yes' if m['complete'] else 'NO'} | {m['robots']} | "
-                  f"{m['bound_area']} | {m['ratio']:.3f} | {m['coverage_fraction']:.4f} | {m['steps']} | "
-                  f"{m['physics_steps']} | {m['wall_time_s']:.2f} |", flush=True)
+            print(
+                f"| {name} | {rules} | {'yes' if m['complete'] else 'NO'} | {m['robots']} | "
+                f"{m['bound_area']} | {m['ratio']:.3f} | {m['coverage_fraction']:.4f} | {m['steps']} | "
+                f"{m['physics_steps']} | {m['wall_time_s']:.2f} |",
+                flush=True,
+            )
     sys.stdout.flush()
 
 

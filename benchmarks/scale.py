@@ -14,10 +14,12 @@ Table 2 takes the final robot positions of some of those runs and times the phys
     .venv/bin/python benchmarks/scale.py --quick         # the two small floors only
     .venv/bin/python benchmarks/scale.py --sizes 50,3000 --baseline-max 300
 """
+
 from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import functools
 import gc
 import math
 import os
@@ -60,13 +62,15 @@ class Floor:
 
     def scenario(self) -> Scenario:
         w, h = self.width, self.height
-        return validate(Scenario(
-            name=f"scale-{self.label}",
-            boundary=((0.0, 0.0), (w, 0.0), (w, h), (0.0, h)),
-            base_stations=((w / 2, h / 2),),
-            robot=RobotSpec(RADIUS, VISIBILITY),
-            coverage=CoverageParams(max_robots=20000),
-        ))
+        return validate(
+            Scenario(
+                name=f"scale-{self.label}",
+                boundary=((0.0, 0.0), (w, 0.0), (w, h), (0.0, h)),
+                base_stations=((w / 2, h / 2),),
+                robot=RobotSpec(RADIUS, VISIBILITY),
+                coverage=CoverageParams(max_robots=20000),
+            )
+        )
 
 
 def parse_sizes(text: str) -> list[Floor]:
@@ -75,7 +79,7 @@ def parse_sizes(text: str) -> list[Floor]:
     for tok in (t.strip() for t in text.split(",") if t.strip()):
         if "x" in tok.lower():
             w, h = (float(v) for v in tok.lower().split("x"))
-            out.append(Floor(int(round(w * h / AREA_PER_ROBOT)), w, h))
+            out.append(Floor(round(w * h / AREA_PER_ROBOT), w, h))
         else:
             n = int(tok)
             if n not in FLOORS:
@@ -105,19 +109,24 @@ def per_robot_ms(m: dict, key: str) -> float:
     return 1000.0 * m[key] / max(1, m["robots"])
 
 
-SCALE_HEAD = ("| floor | planner | robots | cycles | physics steps | wall s | planner ms/robot | "
-              "physics ms/robot | sensing ms/robot | coverage | ratio | complete | baseline/incr planner |")
+SCALE_HEAD = (
+    "| floor | planner | robots | cycles | physics steps | wall s | planner ms/robot | "
+    "physics ms/robot | sensing ms/robot | coverage | ratio | complete | baseline/incr planner |"
+)
 
 
 def scale_row(floor: Floor, mode: str, m: dict, speedup: str = "") -> str:
-    return (f"| {floor.label} | {mode} | {m['robots']} | {m['steps']} | {m['physics_steps']} | "
-            f"{m['wall_time_s']:.2f} | {per_robot_ms(m, 'planner_time_s'):.3f} | "
-            f"{per_robot_ms(m, 'physics_time_s'):.3f} | {per_robot_ms(m, 'sensing_time_s'):.3f} | "
-            f"{m['coverage_fraction']:.4f} | {m['ratio']:.3f} | {'yes' if m['complete'] else 'NO'} | "
-            f"{speedup} |")
+    return (
+        f"| {floor.label} | {mode} | {m['robots']} | {m['steps']} | {m['physics_steps']} | "
+        f"{m['wall_time_s']:.2f} | {per_robot_ms(m, 'planner_time_s'):.3f} | "
+        f"{per_robot_ms(m, 'physics_time_s'):.3f} | {per_robot_ms(m, 'sensing_time_s'):.3f} | "
+        f"{m['coverage_fraction']:.4f} | {m['ratio']:.3f} | {'yes' if m['complete'] else 'NO'} | "
+        f"{speedup} |"
+    )
 
 
 # --------------------------------------------------------------------------- table 2
+
 
 @dataclass(frozen=True)
 class PhysicsSetup:
@@ -180,8 +189,10 @@ def time_steps(build, steps: int, warmup: int, repeats: int) -> tuple[float, obj
     return statistics.median(samples), last
 
 
-PHYS_HEAD = ("| floor | robots | moving k | ours ms/step | bare ms/step | bare/ours | "
-             "bare+sleep ms/step | bare+sleep/ours | awake at end (sleep) | touches (ours) |")
+PHYS_HEAD = (
+    "| floor | robots | moving k | ours ms/step | bare ms/step | bare/ours | "
+    "bare+sleep ms/step | bare+sleep/ours | awake at end (sleep) | touches (ours) |"
+)
 
 
 def physics_rows(floor: Floor, result, ks: list[int], steps: int, warmup: int, repeats: int) -> list[str]:
@@ -192,17 +203,23 @@ def physics_rows(floor: Floor, result, ks: list[int], steps: int, warmup: int, r
     a = 0.3  # a heading not aligned with the floor's axes
     rows = []
     for k in ks:
-        setup = PhysicsSetup(positions, scn.walls(), movers_near(positions, centre, min(k, len(positions))),
-                             (speed * math.cos(a), speed * math.sin(a)))
+        setup = PhysicsSetup(
+            positions,
+            scn.walls(),
+            movers_near(positions, centre, min(k, len(positions))),
+            (speed * math.cos(a), speed * math.sin(a)),
+        )
         log(f"[scale] physics {floor.label}: {len(positions)} robots, k={k} ... ", end="")
-        ours, world = time_steps(lambda: build_ours(setup), steps, warmup, repeats)
+        ours, world = time_steps(functools.partial(build_ours, setup), steps, warmup, repeats)
         touches = len(world.drain_touches())  # contacts begun during warm-up and timed steps
-        bare, _ = time_steps(lambda: build_bare(setup, False), steps, warmup, repeats)
-        sleep, space = time_steps(lambda: build_bare(setup, True), steps, warmup, repeats)
+        bare, _ = time_steps(functools.partial(build_bare, setup, False), steps, warmup, repeats)
+        sleep, space = time_steps(functools.partial(build_bare, setup, True), steps, warmup, repeats)
         awake = sum(1 for b in space.bodies if not b.is_sleeping)
         log(f"ours {ours:.3f} ms, bare {bare:.3f} ms, bare+sleep {sleep:.3f} ms")
-        rows.append(f"| {floor.label} | {len(positions)} | {k} | {ours:.4f} | {bare:.4f} | {bare / ours:.1f}x | "
-                    f"{sleep:.4f} | {sleep / ours:.1f}x | {awake} | {touches} |")
+        rows.append(
+            f"| {floor.label} | {len(positions)} | {k} | {ours:.4f} | {bare:.4f} | {bare / ours:.1f}x | "
+            f"{sleep:.4f} | {sleep / ours:.1f}x | {awake} | {touches} |"
+        )
     return rows
 
 
@@ -211,14 +228,25 @@ def physics_rows(floor: Floor, result, ks: list[int], steps: int, warmup: int, r
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sizes", default=None,
-                    help=f"comma-separated floors: nominal robot counts {sorted(FLOORS)} or WxH (default: all)")
+    ap.add_argument(
+        "--sizes",
+        default=None,
+        help=f"comma-separated floors: nominal robot counts {sorted(FLOORS)} or WxH (default: all)",
+    )
     ap.add_argument("--quick", action="store_true", help=f"only the floors {list(QUICK)}")
-    ap.add_argument("--baseline-max", type=int, default=3000, metavar="N",
-                    help="run the baseline planner only on floors of at most N nominal robots (default 3000)")
-    ap.add_argument("--physics", default="3000,10000",
-                    help="nominal sizes whose final positions feed the physics table (default 3000,10000; "
-                         "the largest floor run when none of them is)")
+    ap.add_argument(
+        "--baseline-max",
+        type=int,
+        default=3000,
+        metavar="N",
+        help="run the baseline planner only on floors of at most N nominal robots (default 3000)",
+    )
+    ap.add_argument(
+        "--physics",
+        default="3000,10000",
+        help="nominal sizes whose final positions feed the physics table (default 3000,10000; "
+        "the largest floor run when none of them is)",
+    )
     ap.add_argument("--k", default="20,60", help="moving robots in the physics table (default 20,60)")
     ap.add_argument("--steps", type=int, default=100, help="timed physics steps (default 100)")
     ap.add_argument("--warmup", type=int, default=20, help="untimed steps before timing (default 20)")
@@ -232,12 +260,18 @@ def main() -> None:
         floors = [Floor(n, *FLOORS[n]) for n in (QUICK if a.quick else FLOORS)]
     ks = [int(x) for x in a.k.split(",") if x.strip()]
 
-    print(f"Machine: {os.cpu_count()} cores ({platform.machine()}, {platform.system()}), "
-          f"Python {platform.python_version()}, pymunk {pymunk.version} (Chipmunk {pymunk.chipmunk_version[:5]}); "
-          f"{_dt.date.today().isoformat()}")
+    print(
+        f"Machine: {os.cpu_count()} cores ({platform.machine()}, {platform.system()}), "
+        f"Python {platform.python_version()}, pymunk {pymunk.version} "
+        f"(Chipmunk {pymunk.chipmunk_version[:5]}); "
+        f"{_dt.date.today().isoformat()}"
+    )
     print()
-    print(f"Coverage on rectangular floors, R = {RADIUS:g}, r_v = {VISIBILITY:g}, one base station in the centre; "
-          f"baseline (`incremental=False`) only up to {a.baseline_max} nominal robots.")
+    print(
+        f"Coverage on rectangular floors, R = {RADIUS:g}, r_v = {VISIBILITY:g}, "
+        "one base station in the centre; "
+        f"baseline (`incremental=False`) only up to {a.baseline_max} nominal robots."
+    )
     print()
     print(SCALE_HEAD)
     print("|" + "---|" * SCALE_HEAD.count(" | ") + "---|")
@@ -255,9 +289,11 @@ def main() -> None:
     wanted = {int(x) for x in a.physics.split(",") if x.strip()}
     phys_floors = [f for f in floors if f.nominal in wanted] or [max(floors, key=lambda f: f.nominal)]
     print()
-    print(f"Physics step with the final positions of the incremental runs: {a.steps} timed steps "
-          f"after {a.warmup} untimed, median of {a.repeats} fresh builds; k robots nearest the base "
-          f"moving at the driving speed (0.8 R per step).")
+    print(
+        f"Physics step with the final positions of the incremental runs: {a.steps} timed steps "
+        f"after {a.warmup} untimed, median of {a.repeats} fresh builds; k robots nearest the base "
+        f"moving at the driving speed (0.8 R per step)."
+    )
     print()
     print(PHYS_HEAD)
     print("|" + "---|" * PHYS_HEAD.count(" | ") + "---|")

@@ -11,7 +11,7 @@ if [ ! -f "$STAMP" ] || [ "$ROOT/pyproject.toml" -nt "$STAMP" ]; then
   echo "swarmphys: installing into $ROOT/.venv (first run only) ..." >&2
   LOG="$ROOT/.venv/install.log"
   if ! { "$ROOT/.venv/bin/python" -m pip install --upgrade pip \
-         && "$ROOT/.venv/bin/python" -m pip install -e "$ROOT[test]"; } >"$LOG" 2>&1; then
+         && "$ROOT/.venv/bin/python" -m pip install -e "$ROOT[test,dev]"; } >"$LOG" 2>&1; then
     tail -n 30 "$LOG" >&2
     echo "swarmphys: installation failed; full log in $LOG" >&2
     exit 1

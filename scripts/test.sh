@@ -1,6 +1,17 @@
 #!/usr/bin/env bash
-# Set up (first time) and run the test suite: bash scripts/test.sh [pytest args]
+# Set up (first time) and run every check: lint (ruff), format (ruff format), types (mypy), then
+# the test suite (pytest). Any finding fails the command.
+#   bash scripts/test.sh                 # everything
+#   bash scripts/test.sh tests/test_x.py # the static checks, then one test file
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 cd "$ROOT"
-exec "$ROOT/.venv/bin/python" -m pytest "$@"
+BIN="$ROOT/.venv/bin"
+echo "== ruff check" >&2
+"$BIN/ruff" check swarmphys tests benchmarks render
+echo "== ruff format --check" >&2
+"$BIN/ruff" format --check swarmphys tests benchmarks render
+echo "== mypy" >&2
+"$BIN/mypy"
+echo "== pytest" >&2
+exec "$BIN/python" -m pytest "$@"

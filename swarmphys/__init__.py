@@ -3,12 +3,24 @@
 Entry points: :func:`run` (scenario in, result out, optional video/state), :func:`load_scenario`,
 :func:`run_coverage` (the run loop on a validated Scenario), :func:`render_png`.
 """
+
 from .api import render_png, run
 from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
 from .state import state_dict, write_state
 
-__all__ = ["run", "render_png", "Scenario", "ScenarioError", "bundled_scenarios", "load_scenario",
-           "CoverageResult", "run_coverage", "Snapshot", "state_dict", "write_state"]
+__all__ = [
+    "CoverageResult",
+    "Scenario",
+    "ScenarioError",
+    "Snapshot",
+    "bundled_scenarios",
+    "load_scenario",
+    "render_png",
+    "run",
+    "run_coverage",
+    "state_dict",
+    "write_state",
+]
 __version__ = "0.1.0"

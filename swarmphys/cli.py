@@ -3,13 +3,14 @@
 Exit status: 0 coverage complete, 1 ended incomplete, 2 bad input (one message, no traceback),
 3 an internal error (reported in one line; nothing is left half-written).
 """
+
 from __future__ import annotations
 
 import argparse
 import os
 import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Sequence
 
 from .scenario import DEFAULT_SCENARIO, ScenarioError, bundled_scenarios, load_scenario
 
@@ -26,8 +27,12 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="swarmphys", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run coverage on a scenario and write a video and a state file")
-    run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO,
-                     help=f"a scenario .toml file or a bundled name (default: {DEFAULT_SCENARIO})")
+    run.add_argument(
+        "scenario",
+        nargs="?",
+        default=DEFAULT_SCENARIO,
+        help=f"a scenario .toml file or a bundled name (default: {DEFAULT_SCENARIO})",
+    )
     run.add_argument("--out", help="video file, .mp4 or .gif (default: <scenario name>.mp4)")
     run.add_argument("--state", help="write the state file (JSON) here")
     run.add_argument("--seed", type=int, help="fixes every random choice (overrides [coverage] seed)")
@@ -43,15 +48,17 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _progress(quiet: bool):
+def _progress(quiet: bool) -> tuple[Callable[[int, int], None] | None, Callable[[], None]]:
     if quiet:
         return None, lambda: None
     from tqdm import tqdm
+
     bar = tqdm(desc="coverage", unit=" cycles", file=sys.stderr, dynamic_ncols=True, leave=True)
 
     def update(robots: int, fence: int) -> None:
         bar.update(1)
         bar.set_postfix_str(f"robots {robots}, fence {fence}", refresh=False)
+
     return update, bar.close
 
 
@@ -78,10 +85,17 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
 
 def _cmd_run(a: argparse.Namespace) -> int:
     from .api import run
+
     if a.every < 1 or a.fps <= 0:
         raise _BadInput("--every must be >= 1 and --fps > 0")
-    scn = load_scenario(a.scenario, seed=a.seed, radius=a.radius, visibility=a.visibility,
-                        max_robots=a.max_robots, rules=a.rules)
+    scn = load_scenario(
+        a.scenario,
+        seed=a.seed,
+        radius=a.radius,
+        visibility=a.visibility,
+        max_robots=a.max_robots,
+        rules=a.rules,
+    )
     out = _check_out(a.out, scn.name, a.no_video)
     if a.state:
         _writable("--state", Path(a.state))
@@ -93,10 +107,13 @@ def _cmd_run(a: argparse.Namespace) -> int:
     if not a.quiet:
         m = result.metrics
         verdict = "complete" if m["complete"] else f"INCOMPLETE ({m['incomplete_reason']})"
-        print(f"{scn.name}: {verdict}; robots {m['robots']} (area bound {m['bound_area']}, "
-              f"ratio {m['ratio']:.3f}); coverage {m['coverage_fraction']:.4f}; "
-              f"{m['steps']} cycles, {m['physics_steps']} physics steps, {m['wall_time_s']:.2f} s"
-              + (f"; video {out}" if out else ""), file=sys.stderr)
+        print(
+            f"{scn.name}: {verdict}; robots {m['robots']} (area bound {m['bound_area']}, "
+            f"ratio {m['ratio']:.3f}); coverage {m['coverage_fraction']:.4f}; "
+            f"{m['steps']} cycles, {m['physics_steps']} physics steps, {m['wall_time_s']:.2f} s"
+            + (f"; video {out}" if out else ""),
+            file=sys.stderr,
+        )
     return 0 if result.complete else 1
 
 

@@ -5,11 +5,12 @@ assumes always converges): given a goal the robots define by bearings, it comput
 that goal is in the world and drives the body there through the physics step. Walls and
 bodies stop it; touch sensors report; it returns what the robot itself can tell.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Mapping
 
 from .algorithms.placement import ApexDrive, BisectorDrive, Drive, RayDrive, RaysMeet
 from .bodies.disc import DiscRobot
@@ -48,8 +49,14 @@ class Controller:
     "about to break": the goals of the test drives of 8.1.4 are placed there, and a drive also
     stops early if a link it must keep would lose line of sight or exceed r_v on the way."""
 
-    def __init__(self, world: World, robot: DiscRobot, visibility: float, margin: float = 0.97,
-                 hook: StepHook | None = None) -> None:
+    def __init__(
+        self,
+        world: World,
+        robot: DiscRobot,
+        visibility: float,
+        margin: float = 0.97,
+        hook: StepHook | None = None,
+    ) -> None:
         self.world = world
         self.robot = robot
         self.visibility = visibility
@@ -63,7 +70,7 @@ class Controller:
         if isinstance(drive, ApexDrive):
             pi, pj = where[drive.i], where[drive.j]
             ux, uy, d = _unit(pi, pj)
-            h = math.sqrt(max(self.reach ** 2 - (d / 2) ** 2, 0.0))
+            h = math.sqrt(max(self.reach**2 - (d / 2) ** 2, 0.0))
             nx, ny = -uy * drive.side, ux * drive.side  # left normal of i->j, times side
             return ((pi[0] + pj[0]) / 2 + h * nx, (pi[1] + pj[1]) / 2 + h * ny)
         if isinstance(drive, BisectorDrive):
@@ -98,8 +105,15 @@ class Controller:
         return (pi[0] + d * ui[0], pi[1] + d * ui[1])
 
     # -- driving ------------------------------------------------------------------------------
-    def test_drive(self, rid: int, target: Point, keep: list[Point], release: Point | None = None,
-                   max_steps: int | None = None, keep_all: bool = False) -> DriveResult:
+    def test_drive(
+        self,
+        rid: int,
+        target: Point,
+        keep: list[Point],
+        release: Point | None = None,
+        max_steps: int | None = None,
+        keep_all: bool = False,
+    ) -> DriveResult:
         """Drive one robot straight to target; stop at the first wall or robot contact, when its
         last link to the `keep` points is about to break, or when it stops progressing.
 
@@ -112,7 +126,8 @@ class Controller:
         w.set_driven(rid, True)
         w.drain_touches()
         limit = max_steps or self._step_budget(start, target)
-        status, walls = "stuck", ()
+        status = "stuck"
+        walls: tuple[int, ...] = ()
         best, since = math.inf, 0
         for _ in range(limit):
             p = w.position(rid)
@@ -154,7 +169,9 @@ class Controller:
         walls = tuple(sorted(set(walls) | set(resting)))
         return DriveResult(status, math.dist(start, w.position(rid)), walls)
 
-    def move_all(self, targets: Mapping[int, Point], release: Mapping[int, Point] | None = None) -> dict[int, bool]:
+    def move_all(
+        self, targets: Mapping[int, Point], release: Mapping[int, Point] | None = None
+    ) -> dict[int, bool]:
         """Drive several robots at once to their targets (the push along a path); returns which
         arrived. A robot in `release` leaves its base station's collision group once clear of it."""
         w = self.world

@@ -3,11 +3,12 @@ and geometric sanity checks (overlaps, wall clearance, containment).
 
 Everything here works on true positions and the scenario geometry only; no algorithm state.
 """
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 import shapely
@@ -19,24 +20,25 @@ from .scenario import Scenario
 
 __all__ = [
     "MAX_SAMPLES",
+    "Bounds",
     "CoverageReport",
-    "free_space",
-    "sample_grid",
-    "coverage_report",
-    "coverage_fraction",
-    "uncovered_points",
-    "n_m",
-    "n_mc",
-    "n_m_rect",
-    "n_mc_rect",
-    "area_bound",
-    "rectangle_dims",
-    "bounds",
-    "min_pair_gap",
-    "no_overlaps",
-    "wall_distances",
-    "min_wall_clearance",
     "all_inside",
+    "area_bound",
+    "bounds",
+    "coverage_fraction",
+    "coverage_report",
+    "free_space",
+    "min_pair_gap",
+    "min_wall_clearance",
+    "n_m",
+    "n_m_rect",
+    "n_mc",
+    "n_mc_rect",
+    "no_overlaps",
+    "rectangle_dims",
+    "sample_grid",
+    "uncovered_points",
+    "wall_distances",
 ]
 
 MAX_SAMPLES = 250_000  # cap on the grid cells over the free-space bounding box
@@ -51,9 +53,11 @@ _EPS = 1e-9  # relative slack for ceil / floor of the bound formulas
 def free_space(scn: Scenario) -> Polygon | MultiPolygon:
     """Inside the boundary and outside every obstacle (obstacles may overlap each other or the boundary)."""
     region = Polygon(scn.boundary)
-    if scn.obstacles:
-        region = region.difference(unary_union([Polygon(p) for p in scn.obstacles]))
-    return region
+    if not scn.obstacles:
+        return region
+    free = region.difference(unary_union([Polygon(p) for p in scn.obstacles]))
+    assert isinstance(free, Polygon | MultiPolygon), free.geom_type  # validate() refuses anything else
+    return free
 
 
 def _walls_array(scn: Scenario) -> tuple[np.ndarray, np.ndarray]:
@@ -149,15 +153,17 @@ def sample_grid(
 def _seen(
     samples: np.ndarray, tree: cKDTree, robots: np.ndarray, r_v: float, a: np.ndarray, b: np.ndarray
 ) -> np.ndarray:
-    """(s,) bool: sample sees a robot within r_v; candidates are tried nearest first, k growing 4x per round."""
+    """(s,) bool: sample sees a robot within r_v; candidates are tried nearest first, k growing 4x
+    per round."""
     n = len(robots)
     seen = np.zeros(len(samples), dtype=bool)
     active = np.arange(len(samples))
     k, done_cols = 4, 0
     while active.size:
         k_eff = min(k, n)
-        dist, idx = tree.query(samples[active], k=k_eff, distance_upper_bound=r_v)
-        dist, idx = dist.reshape(len(active), k_eff), idx.reshape(len(active), k_eff)
+        d_raw, i_raw = tree.query(samples[active], k=k_eff, distance_upper_bound=r_v)
+        dist = np.asarray(d_raw).reshape(len(active), k_eff)
+        idx = np.asarray(i_raw).reshape(len(active), k_eff)
         open_ = np.ones(len(active), dtype=bool)
         for j in range(done_cols, k_eff):
             cand = open_ & np.isfinite(dist[:, j])
@@ -209,9 +215,11 @@ def coverage_report(scn: Scenario, positions: Any, resolution: float | None = No
 
 
 def coverage_fraction(scn: Scenario, positions: Any, resolution: float | None = None) -> float:
-    """Fraction of free space within visibility of some robot with no wall strictly between (robots never occlude).
+    """Fraction of free space within visibility of some robot with no wall strictly between
+    (robots never occlude).
 
-    Sampled at cell centres of a grid (default cell visibility/25, enlarged so at most MAX_SAMPLES=250k cells).
+    Sampled at cell centres of a grid (default cell visibility/25, enlarged so at most
+    MAX_SAMPLES=250k cells).
     """
     return coverage_report(scn, positions, resolution).fraction
 
@@ -291,8 +299,18 @@ def rectangle_dims(scn: Scenario, rel_tol: float = 1e-9) -> tuple[float, float] 
     return (maxx - minx, maxy - miny)
 
 
-def bounds(scn: Scenario) -> dict[str, float | int | None]:
-    """Chapter 5 bounds with r = visibility: bound_n_m (rectangles only, else None), bound_n_mc, bound_area, free_area.
+class Bounds(TypedDict):
+    """The chapter 5 figures of a floor (see :func:`bounds`)."""
+
+    bound_n_m: int | None
+    bound_n_mc: int
+    bound_area: int
+    free_area: float
+
+
+def bounds(scn: Scenario) -> Bounds:
+    """Chapter 5 bounds with r = visibility: bound_n_m (rectangles only, else None), bound_n_mc,
+    bound_area, free_area.
 
     bound_n_mc is eq. 5.2 for a rectangle and the area bound for any other floor.
     """
@@ -300,12 +318,12 @@ def bounds(scn: Scenario) -> dict[str, float | int | None]:
     area = free_space(scn).area
     dims = rectangle_dims(scn)
     b_area = area_bound(area, r)
-    return {
-        "bound_n_m": n_m_rect(*dims, r) if dims else None,
-        "bound_n_mc": n_mc_rect(*dims, r) if dims else b_area,
-        "bound_area": b_area,
-        "free_area": area,
-    }
+    return Bounds(
+        bound_n_m=n_m_rect(*dims, r) if dims else None,
+        bound_n_mc=n_mc_rect(*dims, r) if dims else b_area,
+        bound_area=b_area,
+        free_area=area,
+    )
 
 
 # --------------------------------------------------------------------------- sanity checks
@@ -317,7 +335,7 @@ def min_pair_gap(positions: Any, radius: float) -> float:
     if len(pts) < 2:
         return math.inf
     dist, _ = cKDTree(pts).query(pts, k=2)
-    return float(dist[:, 1].min() - 2 * radius)
+    return float(np.asarray(dist)[:, 1].min() - 2 * radius)
 
 
 def no_overlaps(positions: Any, radius: float, tol: float = 1e-9) -> bool:

@@ -3,17 +3,21 @@
 A scenario is loaded from TOML, validated up front and returned as frozen dataclasses.
 Every rule broken raises :class:`ScenarioError` naming the file, the key and the problem.
 """
+
 from __future__ import annotations
 
 import difflib
+import itertools
 import math
 import numbers
+import os
 import re
 import tomllib
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any
 
 import shapely
 from shapely.geometry import LineString, Polygon
@@ -21,17 +25,17 @@ from shapely.geometry import Point as ShPoint
 from shapely.ops import unary_union
 
 __all__ = [
+    "DEFAULT_SCENARIO",
+    "CoverageParams",
+    "DispatchParams",
+    "EventSpec",
     "Point",
     "RobotSpec",
-    "CoverageParams",
-    "EventSpec",
-    "DispatchParams",
     "Scenario",
     "ScenarioError",
+    "bundled_scenarios",
     "load_scenario",
     "validate",
-    "bundled_scenarios",
-    "DEFAULT_SCENARIO",
 ]
 
 Point = tuple[float, float]
@@ -99,15 +103,19 @@ class Scenario:
             n = len(poly)
             segs.extend((poly[k], poly[(k + 1) % n]) for k in range(n))
         for line in self.barriers:
-            segs.extend(zip(line[:-1], line[1:]))
+            segs.extend(itertools.pairwise(line))
         return segs
 
-    def with_overrides(self, **overrides: Any) -> "Scenario":
+    def with_overrides(self, **overrides: Any) -> Scenario:
         """A copy with command-line style overrides: radius, visibility, seed, max_robots, rules, ..."""
         robot_keys = {"radius", "visibility"}
-        robot = replace(self.robot, **{k: v for k, v in overrides.items() if k in robot_keys and v is not None})
+        robot = replace(
+            self.robot, **{k: v for k, v in overrides.items() if k in robot_keys and v is not None}
+        )
         cov_keys = set(CoverageParams.__dataclass_fields__)
-        cov = replace(self.coverage, **{k: v for k, v in overrides.items() if k in cov_keys and v is not None})
+        cov = replace(
+            self.coverage, **{k: v for k, v in overrides.items() if k in cov_keys and v is not None}
+        )
         unknown = set(overrides) - robot_keys - cov_keys
         if unknown:
             raise TypeError(f"unknown override(s): {sorted(unknown)}")
@@ -132,7 +140,7 @@ def bundled_scenarios() -> dict[str, Path]:
     return dict(sorted(found.items()))
 
 
-def _resolve(source: str | Path) -> Path:
+def _resolve(source: str | os.PathLike[str]) -> Path:
     """A path to an existing file, or the bundled scenario of that name."""
     path = Path(source)
     if path.is_file():
@@ -159,6 +167,7 @@ def _read_toml(path: Path) -> dict[str, Any]:
 
 
 # --------------------------------------------------------------------------- small checks
+
 
 def _show(value: Any) -> str:
     """A value as the message quotes it: TOML-like, short."""
@@ -191,8 +200,15 @@ def _number(file: str, key: str, value: Any) -> float:
     return float(value)
 
 
-def _in_range(file: str, key: str, value: Any, lo: float, hi: float = math.inf,
-              open_lo: bool = False, open_hi: bool = False) -> float:
+def _in_range(
+    file: str,
+    key: str,
+    value: Any,
+    lo: float,
+    hi: float = math.inf,
+    open_lo: bool = False,
+    open_hi: bool = False,
+) -> float:
     """A number within [lo, hi]; open_lo / open_hi exclude the ends."""
     x = _number(file, key, value)
     if (x > lo if open_lo else x >= lo) and (x < hi if open_hi else x <= hi):
@@ -237,8 +253,18 @@ def _as_closed(file: str, key: str, value: Any) -> tuple[Point, ...]:
 
 # --------------------------------------------------------------------------- parsing
 
-_TOP_KEYS = ("name", "description", "boundary", "obstacles", "barriers", "base_stations",
-             "robot", "coverage", "events", "dispatch")
+_TOP_KEYS = (
+    "name",
+    "description",
+    "boundary",
+    "obstacles",
+    "barriers",
+    "base_stations",
+    "robot",
+    "coverage",
+    "events",
+    "dispatch",
+)
 _TOP_REQUIRED = ("name", "boundary", "base_stations", "robot")
 _ROBOT_KEYS = ("radius", "visibility")
 _COVERAGE_KEYS = tuple(CoverageParams.__dataclass_fields__)
@@ -247,8 +273,9 @@ _DISPATCH_KEYS = tuple(DispatchParams.__dataclass_fields__)
 _FLOAT_KEYS = {"radius", "visibility", "p_rim", "p_failure", "placement_noise", "lambda", "threshold", "k"}
 
 
-def _check_keys(file: str, table: Mapping[str, Any], allowed: Iterable[str],
-                required: Iterable[str], prefix: str = "") -> None:
+def _check_keys(
+    file: str, table: Mapping[str, Any], allowed: Iterable[str], required: Iterable[str], prefix: str = ""
+) -> None:
     allowed = tuple(allowed)
     for key in table:
         if key not in allowed:
@@ -260,8 +287,9 @@ def _check_keys(file: str, table: Mapping[str, Any], allowed: Iterable[str],
             raise ScenarioError(file, _join(prefix, key), "missing required key")
 
 
-def _table(file: str, key: str, value: Any, allowed: Iterable[str],
-           required: Iterable[str] = ()) -> dict[str, Any]:
+def _table(
+    file: str, key: str, value: Any, allowed: Iterable[str], required: Iterable[str] = ()
+) -> dict[str, Any]:
     """A TOML table with only allowed keys; float-typed values converted to float."""
     if not isinstance(value, Mapping):
         raise ScenarioError(file, key, f"expected a table, got {_show(value)}")
@@ -304,7 +332,7 @@ def _build(data: Mapping[str, Any], file: str) -> Scenario:
     )
 
 
-def load_scenario(source: str | Path, **overrides: Any) -> Scenario:
+def load_scenario(source: str | os.PathLike[str], **overrides: Any) -> Scenario:
     """Load a scenario from a TOML path or a bundled name, validate it, apply overrides.
 
     Overrides set to None are ignored (unset command-line options); see Scenario.with_overrides.
@@ -323,12 +351,16 @@ def load_scenario(source: str | Path, **overrides: Any) -> Scenario:
 
 # --------------------------------------------------------------------------- validation
 
+
 def _check_name(file: str, name: Any, description: Any) -> None:
     if not isinstance(name, str):
         raise ScenarioError(file, "name", f"expected a string, got {_show(name)}")
     if not _NAME_RE.fullmatch(name):
-        problem = "must not be empty" if not name else (
-            f"may contain only letters, digits, '.', '_' and '-' (it names output files), got {name!r}")
+        problem = (
+            "must not be empty"
+            if not name
+            else (f"may contain only letters, digits, '.', '_' and '-' (it names output files), got {name!r}")
+        )
         raise ScenarioError(file, "name", problem)
     if not isinstance(description, str):
         raise ScenarioError(file, "description", f"expected a string, got {_show(description)}")
@@ -338,13 +370,16 @@ def _check_robot(file: str, robot: RobotSpec) -> None:
     r = _in_range(file, "robot.radius", robot.radius, 0.0, open_lo=True)
     v = _number(file, "robot.visibility", robot.visibility)
     if v <= 2 * r:
-        raise ScenarioError(file, "robot.visibility",
-                            f"must be greater than 2*radius (2*{r:g} = {2 * r:g}), got {v:g}")
+        raise ScenarioError(
+            file, "robot.visibility", f"must be greater than 2*radius (2*{r:g} = {2 * r:g}), got {v:g}"
+        )
 
 
 def _check_coverage(file: str, cov: CoverageParams) -> None:
     if cov.rules not in _RULES:
-        raise ScenarioError(file, "coverage.rules", f"expected 'swarmphys' or 'thesis', got {_show(cov.rules)}")
+        raise ScenarioError(
+            file, "coverage.rules", f"expected 'swarmphys' or 'thesis', got {_show(cov.rules)}"
+        )
     _integer(file, "coverage.seed", cov.seed, 0)
     _integer(file, "coverage.max_robots", cov.max_robots, 1)
     _in_range(file, "coverage.p_rim", cov.p_rim, 0.0, 1.0)
@@ -374,7 +409,9 @@ def _polygon(file: str, key: str, vertices: Any) -> Polygon:
     for i in range(len(pts)):
         if pts[i] == pts[i - 1]:
             j = i if i else len(pts) - 1
-            raise ScenarioError(file, f"{key}[{j}]", f"repeats the {'previous' if i else 'first'} vertex {_fmt(pts[i])}")
+            raise ScenarioError(
+                file, f"{key}[{j}]", f"repeats the {'previous' if i else 'first'} vertex {_fmt(pts[i])}"
+            )
     poly = Polygon(pts)
     if poly.is_valid:
         return poly
@@ -412,13 +449,15 @@ def _check_floor(scn: Scenario) -> tuple[Polygon, list[Polygon], list[tuple[str,
         raise ScenarioError(file, "obstacles", "leave no free space: they cover the whole boundary")
     walls: list[tuple[str, Any]] = [("the boundary", boundary.exterior)]
     walls += [(f"obstacles[{k}]", obs.exterior) for k, obs in enumerate(obstacles)]
-    walls += [(f"barriers[{k}]", _polyline(file, f"barriers[{k}]", b, boundary))
-              for k, b in enumerate(scn.barriers)]
+    walls += [
+        (f"barriers[{k}]", _polyline(file, f"barriers[{k}]", b, boundary)) for k, b in enumerate(scn.barriers)
+    ]
     return boundary, obstacles, walls
 
 
-def _check_bases(scn: Scenario, boundary: Polygon, obstacles: list[Polygon],
-                 walls: list[tuple[str, Any]]) -> None:
+def _check_bases(
+    scn: Scenario, boundary: Polygon, obstacles: list[Polygon], walls: list[tuple[str, Any]]
+) -> None:
     """Every base station in free space, at least R from every wall and from the other bases."""
     file, radius = scn.source, float(scn.robot.radius)
     bases = _as_points(file, "base_stations", scn.base_stations)
@@ -430,17 +469,26 @@ def _check_bases(scn: Scenario, boundary: Polygon, obstacles: list[Polygon],
             raise ScenarioError(file, key, f"{_fmt(p)} is not in free space: it lies outside the boundary")
         for j, obs in enumerate(obstacles):
             if obs.contains(pt):
-                raise ScenarioError(file, key, f"{_fmt(p)} is not in free space: it lies inside obstacles[{j}]")
+                raise ScenarioError(
+                    file, key, f"{_fmt(p)} is not in free space: it lies inside obstacles[{j}]"
+                )
         for name, wall in walls:
             d = wall.distance(pt)
             if d < radius:
-                raise ScenarioError(file, key, f"{_fmt(p)} is {d:g} from a wall ({name}), "
-                                               f"closer than the robot radius R = {radius:g}")
+                raise ScenarioError(
+                    file,
+                    key,
+                    f"{_fmt(p)} is {d:g} from a wall ({name}), closer than the robot radius R = {radius:g}",
+                )
         for j in range(k):
             d = math.dist(p, bases[j])
             if d < 2 * radius:
-                raise ScenarioError(file, key, f"{_fmt(p)} overlaps base_stations[{j}]: centres {d:g} apart, "
-                                               f"less than 2*R = {2 * radius:g}")
+                raise ScenarioError(
+                    file,
+                    key,
+                    f"{_fmt(p)} overlaps base_stations[{j}]: centres {d:g} apart, "
+                    f"less than 2*R = {2 * radius:g}",
+                )
 
 
 def validate(scn: Scenario) -> Scenario:

@@ -3,6 +3,7 @@
 This module is the boundary between truth and algorithm: it reads true positions from the
 world and hands the algorithms only bearings in each robot's own frame, never coordinates.
 """
+
 from __future__ import annotations
 
 import math
@@ -10,7 +11,7 @@ from dataclasses import dataclass
 
 from .world import World
 
-__all__ = ["Perception", "Camera", "wrap_angle"]
+__all__ = ["Camera", "Perception", "wrap_angle"]
 
 
 def wrap_angle(a: float) -> float:
@@ -39,8 +40,11 @@ class Camera:
     def neighbours(self, rid: int) -> list[int]:
         """Ids of the robots rid sees (sorted, for reproducibility)."""
         p = self.world.position(rid)
-        out = [o for o in self.world.robots_within(p, self.visibility)
-               if o != rid and self.world.line_of_sight(p, self.world.position(o))]
+        out = [
+            o
+            for o in self.world.robots_within(p, self.visibility)
+            if o != rid and self.world.line_of_sight(p, self.world.position(o))
+        ]
         out.sort()
         return out
 

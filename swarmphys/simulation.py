@@ -4,12 +4,14 @@ This is the only place where truth and algorithm meet: the world and camera prod
 perceptions, the planner answers with bearing-defined drives, the controller moves bodies.
 A run is a pure function of scenario, overrides and seed.
 """
+
 from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import networkx as nx
 import numpy as np
@@ -23,7 +25,7 @@ from .sensing import Camera
 from .snapshot import Snapshot
 from .world import World
 
-__all__ = ["CoverageResult", "Robot", "run_coverage", "Simulation"]
+__all__ = ["CoverageResult", "Robot", "Simulation", "run_coverage"]
 
 
 @dataclass(frozen=True)
@@ -64,9 +66,15 @@ class _Timers:
 class Simulation:
     """The run loop's state: world, camera, planner, controller and the slot <-> robot map."""
 
-    def __init__(self, scn: Scenario, *, incremental: bool = True,
-                 on_snapshot: Callable[[Snapshot], None] | None = None, every: int = 4,
-                 live_coverage: bool = False) -> None:
+    def __init__(
+        self,
+        scn: Scenario,
+        *,
+        incremental: bool = True,
+        on_snapshot: Callable[[Snapshot], None] | None = None,
+        every: int = 4,
+        live_coverage: bool = False,
+    ) -> None:
         cov = scn.coverage
         self.scn = scn
         self.rng = np.random.default_rng(cov.seed)
@@ -103,8 +111,7 @@ class Simulation:
         """A new robot at a base station; it passes through the base robot until clear of it."""
         rid = self.next_id
         self.next_id += 1
-        self.world.add_robot(rid, *self.disc.build(p, float(self.rng.uniform(-math.pi, math.pi))),
-                             base=base)
+        self.world.add_robot(rid, *self.disc.build(p, float(self.rng.uniform(-math.pi, math.pi))), base=base)
         if not base:
             self.world.set_passes_bases(rid, True)
         self.deployed += 1
@@ -123,7 +130,7 @@ class Simulation:
         """Perceive `slots` and their neighbours (old and new) and hand the views to the planner."""
         t0 = time.perf_counter()
         views = {s: self._view(s) for s in slots}
-        around = set()
+        around: set[int] = set()
         for s in slots:
             around.update(views[s])
             around.update(self.planner.b.get(s, ()))
@@ -146,20 +153,21 @@ class Simulation:
         from_base = driver_slot in self.bases
         where = self.slot_pos
         heading = {s: self.world.angle(self.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
-        if from_base:
-            driver = self._spawn(self.bases[driver_slot])
-        else:
-            driver = self.robot_at[driver_slot]
+        driver = self._spawn(self.bases[driver_slot]) if from_base else self.robot_at[driver_slot]
         goal = self.controller.goal(exp.drive, where, heading)
         keep = [where[k] for k in exp.keep]
         self.moving = {driver}
         t0 = time.perf_counter()
-        res = self.controller.test_drive(driver, goal, keep, release=self.bases.get(driver_slot),
-                                         keep_all=self.planner.rules == "thesis")
+        res = self.controller.test_drive(
+            driver, goal, keep, release=self.bases.get(driver_slot), keep_all=self.planner.rules == "thesis"
+        )
         # 7.4 asks whether there is "enough space for a new robot" after an impact; the thesis
         # decides it with its metric impact model, we with the body having moved two diameters.
-        outcome = Outcome(res.status, res.travelled >= 4.0 * self.scn.robot.radius,
-                          tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors))
+        outcome = Outcome(
+            res.status,
+            res.travelled >= 4.0 * self.scn.robot.radius,
+            tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors),
+        )
         accepted = self.planner.accepts(outcome)
         if not accepted:
             self.planner.reject(exp.item, outcome)
@@ -181,7 +189,8 @@ class Simulation:
         if self.live_coverage and (len(self.robot_at) < 500 or len(self.robot_at) % 25 == 0):
             pos = np.array([self.world.position(r) for r in self.robot_at.values()])
             self._coverage_now = metrics.coverage_fraction(
-                self.scn, pos, resolution=self.scn.robot.visibility / 8)
+                self.scn, pos, resolution=self.scn.robot.visibility / 8
+            )
         if outcome.wall_touches and self.planner.rules == "thesis":
             self.planner.record_walls(new_slot, outcome.wall_touches)
         return True
@@ -206,12 +215,12 @@ class Simulation:
         newcomer = self._spawn(self.bases[base])
         movers = [newcomer] + [self.robot_at[s] for s in path[1:-1]]
         dest = list(path[1:])
-        targets = {r: self.slot_pos[d] for r, d in zip(movers, dest)}
-        headings = {r: self.world.angle(self.robot_at[d]) for r, d in zip(movers, dest)}
+        targets = {r: self.slot_pos[d] for r, d in zip(movers, dest, strict=True)}
+        headings = {r: self.world.angle(self.robot_at[d]) for r, d in zip(movers, dest, strict=True)}
         self.moving = set(movers)
         arrived = self.controller.move_all(targets, release={newcomer: self.bases[base]})
         stale = []
-        for r, d in zip(movers, dest):
+        for r, d in zip(movers, dest, strict=True):
             self.robot_at[d], self.slot_of[r] = r, d
             if arrived[r]:  # within tolerance of the slot; the slot itself does not drift
                 self.world.set_angle(r, headings[r])
@@ -234,26 +243,46 @@ class Simulation:
                 edges.append((index[ra], index[rc]))
                 ek.append(kind)
         return Snapshot(
-            time=self.world.time, step=self.world.steps, cycle=self.planner.cycle, ids=ids,
-            positions=pos, angles=ang, alive=np.ones(len(ids), bool),
+            time=self.world.time,
+            step=self.world.steps,
+            cycle=self.planner.cycle,
+            ids=ids,
+            positions=pos,
+            angles=ang,
+            alive=np.ones(len(ids), bool),
             base=np.array([int(r) in self.base_robots for r in ids], bool),
             moving=np.array([int(r) in self.moving for r in ids], bool),
-            edges=np.array(edges, dtype=int).reshape(-1, 2), edge_kinds=np.array(ek, dtype=int),
-            just_placed=self.just_placed, radius=self.scn.robot.radius,
-            visibility=self.scn.robot.visibility, coverage=self._coverage_now, caption=caption)
+            edges=np.array(edges, dtype=int).reshape(-1, 2),
+            edge_kinds=np.array(ek, dtype=int),
+            just_placed=self.just_placed,
+            radius=self.scn.robot.radius,
+            visibility=self.scn.robot.visibility,
+            coverage=self._coverage_now,
+            caption=caption,
+        )
 
     def placed_robots(self) -> list[int]:
         return sorted(self.robot_at.values())
 
 
-def run_coverage(scn: Scenario, *, incremental: bool = True,
-                 on_snapshot: Callable[[Snapshot], None] | None = None, every: int = 4,
-                 progress: Callable[[int, int], None] | None = None,
-                 max_cycles: int | None = None) -> CoverageResult:
+def run_coverage(
+    scn: Scenario,
+    *,
+    incremental: bool = True,
+    on_snapshot: Callable[[Snapshot], None] | None = None,
+    every: int = 4,
+    progress: Callable[[int, int], None] | None = None,
+    max_cycles: int | None = None,
+) -> CoverageResult:
     """Run coverage on a validated scenario until the fence is empty or robots/time run out."""
     t_start = time.perf_counter()
-    sim = Simulation(scn, incremental=incremental, on_snapshot=on_snapshot, every=every,
-                     live_coverage=on_snapshot is not None)
+    sim = Simulation(
+        scn,
+        incremental=incremental,
+        on_snapshot=on_snapshot,
+        every=every,
+        live_coverage=on_snapshot is not None,
+    )
     max_robots = scn.coverage.max_robots
     cycle_cap = max_cycles or 20 * max_robots + 100
     reason, complete = "", False
@@ -285,7 +314,7 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
     ids = sim.placed_robots()
     robots = tuple(Robot(r, *sim.world.position(r), r in sim.base_robots) for r in ids)
     pos = np.array([(r.x, r.y) for r in robots], dtype=float).reshape(-1, 2)
-    g = nx.Graph()
+    g: nx.Graph[int] = nx.Graph()
     g.add_nodes_from(ids)
     for r in ids:
         g.add_edges_from((r, o) for o in sim.camera.neighbours(r) if o > r and o in g)
@@ -310,7 +339,8 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "free_area": round(bounds["free_area"], 4),
         "physics_steps": sim.world.steps,
         "drives_rejected": sim.rejected,
-        "connected": bool(len(robots) > 0 and nx.is_connected(g)) if len(scn.base_stations) == 1
+        "connected": bool(len(robots) > 0 and nx.is_connected(g))
+        if len(scn.base_stations) == 1
         else nx.number_connected_components(g) <= len(scn.base_stations),
         "min_pair_gap": round(float(metrics.min_pair_gap(pos, scn.robot.radius)), 6),
         "min_wall_clearance": round(float(metrics.min_wall_clearance(scn, pos)), 6),

@@ -3,6 +3,7 @@
 The simulation builds a :class:`Snapshot` every K physics steps; renderers read it and
 never touch the world or the planner.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -1,4 +1,5 @@
 """The state file (formats.md): the network at the end of coverage plus its figures."""
+
 from __future__ import annotations
 
 import json
@@ -9,7 +10,7 @@ from typing import Any
 
 from .simulation import CoverageResult
 
-__all__ = ["FORMAT", "state_dict", "write_state", "write_atomic"]
+__all__ = ["FORMAT", "state_dict", "write_atomic", "write_state"]
 
 FORMAT = "swarmphys-state/1"
 
@@ -22,8 +23,16 @@ def state_dict(result: CoverageResult, dispatch: dict[str, Any] | None = None) -
         "scenario": scn.name,
         "robot": {"radius": scn.robot.radius, "visibility": scn.robot.visibility},
         "seed": result.seed,
-        "robots": [{"id": r.id, "x": round(r.x, 6), "y": round(r.y, 6),
-                    "base_station": r.base_station, "alive": r.alive} for r in result.robots],
+        "robots": [
+            {
+                "id": r.id,
+                "x": round(r.x, 6),
+                "y": round(r.y, 6),
+                "base_station": r.base_station,
+                "alive": r.alive,
+            }
+            for r in result.robots
+        ],
         "edges": [list(e) for e in result.edges],
         "metrics": dict(result.metrics),
         "dispatch": dispatch or {},

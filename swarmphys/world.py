@@ -4,15 +4,16 @@ The world knows nothing of coverage. It holds bodies, steps the physics, answers
 line-of-sight and proximity queries, and turns every new contact into a touch event.
 Resting robots are parked as STATIC bodies, so only the robots being driven cost solver work.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import pymunk
 
-__all__ = ["TouchEvent", "World", "WALL", "ROBOT", "sensor_index"]
+__all__ = ["ROBOT", "WALL", "TouchEvent", "World", "sensor_index"]
 
 Point = tuple[float, float]
 
@@ -35,17 +36,30 @@ class TouchEvent:
     other: int  # wall index (into the wall list) or robot id
 
 
+def _body(shape: pymunk.Shape) -> pymunk.Body:
+    """The body a shape in the space is attached to (pymunk types it as optional)."""
+    body = shape.body
+    assert body is not None, "a shape in the space always has a body"
+    return body
+
+
 def sensor_index(direction: float, heading: float, n_sensors: int) -> int:
     """The sensor of a ring of n_sensors (sensor 0 facing the heading) that faces `direction`."""
     width = 2.0 * math.pi / n_sensors
-    return int(math.floor(((direction - heading) / width) + 0.5)) % n_sensors
+    return math.floor(((direction - heading) / width) + 0.5) % n_sensors
 
 
 class World:
     """A pymunk space with walls and robots; slop and solver set relative to the robot radius R."""
 
-    def __init__(self, walls: Sequence[tuple[Point, Point]], radius: float, *,
-                 touch_sensors: int = 8, dt: float = 1.0 / 30.0) -> None:
+    def __init__(
+        self,
+        walls: Sequence[tuple[Point, Point]],
+        radius: float,
+        *,
+        touch_sensors: int = 8,
+        dt: float = 1.0 / 30.0,
+    ) -> None:
         self.radius = float(radius)
         self.dt = float(dt)
         self.touch_sensors = int(touch_sensors)
@@ -67,7 +81,7 @@ class World:
             seg.collision_type = WALL
             seg.filter = pymunk.ShapeFilter(categories=WALL)
             seg.friction = 0.0
-            seg.wall_index = k  # type: ignore[attr-defined]
+            seg.wall_index = k
             self._wall_shapes.append(seg)
         space.add(*self._wall_shapes)
         self._bodies: dict[int, pymunk.Body] = {}
@@ -85,7 +99,7 @@ class World:
         shape.collision_type = ROBOT
         # group = rid: a robot's own queries never see its own shape
         shape.filter = pymunk.ShapeFilter(group=rid, categories=BASE if base else ROBOT, mask=_ALL)
-        shape.robot_id = rid  # type: ignore[attr-defined]
+        shape.robot_id = rid
         self.space.add(body, shape)
         self._bodies[rid] = body
 
@@ -93,8 +107,9 @@ class World:
         """While True the robot does not collide with base-station robots (it is leaving one)."""
         for shape in self._bodies[rid].shapes:
             f = shape.filter
-            shape.filter = pymunk.ShapeFilter(group=f.group, categories=f.categories,
-                                              mask=(WALL | ROBOT) if passes else _ALL)
+            shape.filter = pymunk.ShapeFilter(
+                group=f.group, categories=f.categories, mask=(WALL | ROBOT) if passes else _ALL
+            )
 
     def remove_robot(self, rid: int) -> None:
         body = self._bodies.pop(rid)
@@ -145,12 +160,14 @@ class World:
             t = max(0.0, min(1.0, (p - a).dot(ab) / ab.length_squared)) if ab.length_squared else 0.0
             q = a + ab * t
         else:
-            q = other.body.position
+            q = _body(other).position
         d = p - q
         length = d.length
         return (d.x / length, d.y / length) if length > 0 else (0.0, 0.0)
 
-    def _slide(self, rid: int, body: pymunk.Body, touching: list, vx: float, vy: float) -> tuple[float, float]:
+    def _slide(
+        self, rid: int, body: pymunk.Body, touching: list, vx: float, vy: float
+    ) -> tuple[float, float]:
         """Remove the velocity components pushing into the shapes the body touches (a corner
         of two walls can take a few passes; wedged, it stops)."""
         p = body.position
@@ -235,7 +252,7 @@ class World:
         return TouchEvent(self.time, rid, sensor, "robot", other.robot_id)
 
     def _touch(self, shape: pymunk.Shape, normal: pymunk.Vec2d, other: pymunk.Shape) -> None:
-        self._touches.append(self._event(shape.robot_id, shape.body, normal.x, normal.y, other))
+        self._touches.append(self._event(shape.robot_id, _body(shape), normal.x, normal.y, other))
 
     def _on_robot_wall(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         robot, wall = arbiter.shapes
@@ -259,7 +276,7 @@ class World:
         d2 = distance * distance
         out = []
         for h in hits:
-            c = h.shape.body.position
+            c = _body(h.shape).position
             if (c.x - px) ** 2 + (c.y - py) ** 2 < d2:
                 out.append(h.shape.robot_id)
         return out
@@ -268,5 +285,7 @@ class World:
         """Touch sensors of rid resting on a wall (within margin * R of contact)."""
         body = self._bodies[rid]
         p = body.position
-        return [self._event(rid, body, h.point.x - p.x, h.point.y - p.y, h.shape)
-                for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY)]
+        return [
+            self._event(rid, body, h.point.x - p.x, h.point.y - p.y, h.shape)
+            for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY)
+        ]

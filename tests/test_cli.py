@@ -1,4 +1,5 @@
 """The command line: exit status, messages on bad input, outputs written whole."""
+
 from __future__ import annotations
 
 import json
@@ -30,8 +31,10 @@ def test_incomplete_exits_1(tmp_path: Path) -> None:
 
 def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
     bad = tmp_path / "bad.toml"
-    bad.write_text('name = "x"\nboundary = [[0,0],[4,0],[4,4],[0,4]]\nbase_stations = [[2,2]]\n'
-                   '[robot]\nradius = 0.1\nvisibility = 1.0\ncolour = "red"\n')
+    bad.write_text(
+        'name = "x"\nboundary = [[0,0],[4,0],[4,4],[0,4]]\nbase_stations = [[2,2]]\n'
+        '[robot]\nradius = 0.1\nvisibility = 1.0\ncolour = "red"\n'
+    )
     state = tmp_path / "s.json"
     assert main(["run", str(bad), "--quiet", "--state", str(state)]) == 2
     err = capsys.readouterr().err
@@ -40,13 +43,16 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
     assert not state.exists() and list(tmp_path.iterdir()) == [bad]
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--radius", "-1"], "robot.radius"),
-    (["--visibility", "0.3"], "robot.visibility"),
-    (["--out", "run.avi"], ".avi"),
-    (["--out", "nowhere/run.mp4"], "does not exist"),
-    (["--state", "."], "is a folder"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--radius", "-1"], "robot.radius"),
+        (["--visibility", "0.3"], "robot.visibility"),
+        (["--out", "run.avi"], ".avi"),
+        (["--out", "nowhere/run.mp4"], "does not exist"),
+        (["--state", "."], "is a folder"),
+    ],
+)
 def test_bad_options_exit_2(tmp_path: Path, capsys, args, needle) -> None:
     os.chdir(tmp_path)
     assert main(["run", "--quiet", *args]) == 2
@@ -71,8 +77,12 @@ def test_scenarios_lists_bundled(capsys) -> None:
 
 
 def test_module_entry_point_runs_from_any_folder(tmp_path: Path) -> None:
-    proc = subprocess.run([sys.executable, "-m", "swarmphys", "run", "--no-video", "--quiet",
-                           "--state", "s.json"], cwd=tmp_path, capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "swarmphys", "run", "--no-video", "--quiet", "--state", "s.json"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "s.json").exists()
 
@@ -83,8 +93,23 @@ def test_same_seed_same_state_across_processes(tmp_path: Path) -> None:
     for hash_seed in ("1", "2"):
         out = tmp_path / f"s{hash_seed}.json"
         env = dict(os.environ, PYTHONHASHSEED=hash_seed)
-        subprocess.run([sys.executable, "-m", "swarmphys", "run", "sim_002", "--seed", "5",
-                        "--no-video", "--quiet", "--state", str(out)], check=True, env=env)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "swarmphys",
+                "run",
+                "sim_002",
+                "--seed",
+                "5",
+                "--no-video",
+                "--quiet",
+                "--state",
+                str(out),
+            ],
+            check=True,
+            env=env,
+        )
         states.append(json.loads(out.read_text()))
     assert states[0]["robots"] == states[1]["robots"]
     assert states[0]["metrics"]["physics_steps"] == states[1]["metrics"]["physics_steps"]

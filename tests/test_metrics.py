@@ -1,4 +1,5 @@
 """Tests of swarmphys.metrics: chapter 5 worked examples, line-of-sight coverage, sanity checks."""
+
 from __future__ import annotations
 
 import math
@@ -134,7 +135,9 @@ def test_barrier_blocks_sight():
     assert open_room > f * 1.2
     rep = coverage_report(scn, [(3, 5)], resolution=0.05)
     assert (rep.uncovered[:, 0] > 5).sum() == 100 * 200  # every sample behind the wall is unseen
-    assert not np.any(np.hypot(rep.uncovered[:, 0] - 3, rep.uncovered[:, 1] - 5)[rep.uncovered[:, 0] < 5] < r_v - 0.1)
+    assert not np.any(
+        np.hypot(rep.uncovered[:, 0] - 3, rep.uncovered[:, 1] - 5)[rep.uncovered[:, 0] < 5] < r_v - 0.1
+    )
 
 
 def test_obstacle_shadow():
@@ -143,7 +146,9 @@ def test_obstacle_shadow():
     pillar = (((4.5, 4), (5.5, 4), (5.5, 6), (4.5, 6)),)
     scn = rect(10, 10, r_v=r_v, obstacles=pillar)
     rep = coverage_report(scn, [(3, 5)], resolution=0.05)
-    shadow = (rep.uncovered[:, 0] > 5.6) & (np.abs(rep.uncovered[:, 1] - 5) < 0.5) & (rep.uncovered[:, 0] < 6.9)
+    shadow = (
+        (rep.uncovered[:, 0] > 5.6) & (np.abs(rep.uncovered[:, 1] - 5) < 0.5) & (rep.uncovered[:, 0] < 6.9)
+    )
     assert shadow.any()
     # a robot that sees round the pillar removes that shadow
     rep2 = coverage_report(scn, [(3, 5), (6.5, 5)], resolution=0.05)
@@ -151,7 +156,11 @@ def test_obstacle_shadow():
 
 
 _monotone_scn = rect(
-    10, 8, r_v=2.5, obstacles=(((4, 3), (6, 3), (6, 5), (4, 5)),), barriers=(((2, 0), (2, 5)), ((7, 8), (7, 4)))
+    10,
+    8,
+    r_v=2.5,
+    obstacles=(((4, 3), (6, 3), (6, 5), (4, 5)),),
+    barriers=(((2, 0), (2, 5)), ((7, 8), (7, 4))),
 )
 _coord = st.tuples(st.floats(0.1, 9.9), st.floats(0.1, 7.9))
 

@@ -1,5 +1,6 @@
 """Tests of placement rules, the controller's goals, the push along a path, and the planner's
 termination and frame independence."""
+
 from __future__ import annotations
 
 import math
@@ -56,6 +57,7 @@ HEADS = {1: 0.8, 2: -2.2, 3: 2.9}
 
 
 # -- thesis rule: 60 degrees off an isolated edge ------------------------------------------------
+
 
 @pytest.mark.parametrize("side", [1, -1])
 @pytest.mark.parametrize("d", [1.0, 3.0, 4.5])
@@ -133,10 +135,11 @@ def test_swarmphys_bisects_only_wedges_below_120_degrees(wedge_deg, bisect):
     assert 3 not in b[2]
     drive = edge_drive_swarmphys(b, 1, 2, 1)
     assert isinstance(drive, BisectorDrive if bisect else ApexDrive)
-    assert CORNER_ANGLE == pytest.approx(math.radians(120.0))
+    assert pytest.approx(math.radians(120.0)) == CORNER_ANGLE
 
 
 # -- swarmphys apex: at the edge of visibility ---------------------------------------------------
+
 
 @pytest.mark.parametrize("side", [1, -1])
 @pytest.mark.parametrize("d", [0.5, 2.0, 4.5])
@@ -177,10 +180,15 @@ def test_goals_do_not_depend_on_headings():
 
 # -- simulation ------------------------------------------------------------------------------
 
+
 def room(a: float, b: float, rules: str = "swarmphys", radius: float = 0.15, r_v: float = 2.0) -> Scenario:
-    return Scenario(name="t", boundary=((0.0, 0.0), (a, 0.0), (a, b), (0.0, b)),
-                    base_stations=((a / 2, b / 2),), robot=RobotSpec(radius, r_v),
-                    coverage=CoverageParams(rules=rules))
+    return Scenario(
+        name="t",
+        boundary=((0.0, 0.0), (a, 0.0), (a, b), (0.0, b)),
+        base_stations=((a / 2, b / 2),),
+        robot=RobotSpec(radius, r_v),
+        coverage=CoverageParams(rules=rules),
+    )
 
 
 @pytest.mark.parametrize("rules", ["swarmphys", "thesis"])
@@ -228,8 +236,9 @@ def test_push_moves_every_robot_on_the_path_one_slot(rules):
     assert checked >= 1, "no accepted push along a path of >= 3 slots occurred"
 
 
-@pytest.mark.parametrize("rules, size", [("swarmphys", (6.0, 4.0)), ("thesis", (6.0, 4.0)),
-                                         ("swarmphys", (10.0, 6.0))])
+@pytest.mark.parametrize(
+    "rules, size", [("swarmphys", (6.0, 4.0)), ("thesis", (6.0, 4.0)), ("swarmphys", (10.0, 6.0))]
+)
 def test_coverage_terminates_and_never_repeats_an_item(rules, size):
     sim = Simulation(room(*size, rules))
     planner = sim.planner
@@ -278,7 +287,12 @@ def test_accepts_rules():
 # -- frame independence of the planner -------------------------------------------------------
 
 LAYOUT = {  # a triangle strip with a tail and a lone spur: edges, triangles and gaps
-    1: (0.0, 0.0), 2: (1.0, 0.0), 3: (0.5, 0.85), 4: (1.5, 0.85), 5: (2.5, 0.85), 6: (-1.0, 0.0),
+    1: (0.0, 0.0),
+    2: (1.0, 0.0),
+    3: (0.5, 0.85),
+    4: (1.5, 0.85),
+    5: (2.5, 0.85),
+    6: (-1.0, 0.0),
 }
 
 
@@ -300,8 +314,7 @@ def _all_items(p):
 
 @pytest.mark.parametrize("rules", ["swarmphys", "thesis"])
 def test_planner_fence_and_choices_do_not_depend_on_headings(rules):
-    frames = [{}, {1: 0.7, 2: -1.9, 3: 3.0, 4: 2.2, 5: -0.4, 6: 5.5},
-              {k: -k * 1.3 for k in LAYOUT}]
+    frames = [{}, {1: 0.7, 2: -1.9, 3: 3.0, 4: 2.2, 5: -0.4, 6: 5.5}, {k: -k * 1.3 for k in LAYOUT}]
     fences, kinds, sequences = [], [], []
     for h in frames:
         b = bearings(LAYOUT, 1.2, h)
@@ -340,6 +353,7 @@ def test_simulation_fence_unchanged_when_every_robot_turns():
 
 
 # -- consequences of the wall-penetration bug (see tests/test_world.py) -----------------------
+
 
 @pytest.mark.parametrize("radius", [0.025, 0.25, 2.5])
 def test_drive_stopped_by_a_wall_is_parked_clear_of_it(radius):

@@ -1,4 +1,5 @@
 """Rendering: frame contents, MP4/GIF writers, atomic files, PNG stills."""
+
 from __future__ import annotations
 
 import os
@@ -118,9 +119,17 @@ def test_render_reads_only(renderer):
 
 def test_empty_and_nan_snapshot(renderer):
     empty = make_snapshot(
-        ids=np.zeros(0, int), positions=np.zeros((0, 2)), angles=np.zeros(0), alive=np.zeros(0, bool),
-        base=np.zeros(0, bool), moving=np.zeros(0, bool), edges=np.zeros((0, 2), int),
-        edge_kinds=np.zeros(0, int), just_placed=-1, coverage=float("nan"), caption="",
+        ids=np.zeros(0, int),
+        positions=np.zeros((0, 2)),
+        angles=np.zeros(0),
+        alive=np.zeros(0, bool),
+        base=np.zeros(0, bool),
+        moving=np.zeros(0, bool),
+        edges=np.zeros((0, 2), int),
+        edge_kinds=np.zeros(0, int),
+        just_placed=-1,
+        coverage=float("nan"),
+        caption="",
     )
     assert renderer.render(empty).get_size() == SIZE
     text = renderer.caption_text(empty)
@@ -191,28 +200,25 @@ def test_unsupported_extension(tmp_path):
 @pytest.mark.parametrize("ext", [".mp4", ".gif"])
 def test_exception_leaves_nothing(tmp_path, renderer, ext):
     path = tmp_path / f"run{ext}"
-    with pytest.raises(RuntimeError, match="boom"):
-        with open_writer(path, fps=10, size=SIZE) as w:
-            for k in range(3):
-                w.add(renderer.render(make_snapshot(step=k)))
-            raise RuntimeError("boom")
+    with pytest.raises(RuntimeError, match="boom"), open_writer(path, fps=10, size=SIZE) as w:
+        for k in range(3):
+            w.add(renderer.render(make_snapshot(step=k)))
+        raise RuntimeError("boom")
     assert os.listdir(tmp_path) == []
 
 
 def test_existing_file_untouched_on_failure(tmp_path, renderer):
     path = tmp_path / "run.gif"
     path.write_bytes(b"old")
-    with pytest.raises(KeyError):
-        with open_writer(path, fps=10, size=SIZE) as w:
-            w.add(renderer.render(make_snapshot()))
-            raise KeyError("x")
+    with pytest.raises(KeyError), open_writer(path, fps=10, size=SIZE) as w:
+        w.add(renderer.render(make_snapshot()))
+        raise KeyError("x")
     assert path.read_bytes() == b"old" and os.listdir(tmp_path) == ["run.gif"]
 
 
 def test_no_frames_is_an_error(tmp_path):
-    with pytest.raises(ValueError, match="no frames"):
-        with open_writer(tmp_path / "run.mp4", fps=10, size=SIZE):
-            pass
+    with pytest.raises(ValueError, match="no frames"), open_writer(tmp_path / "run.mp4", fps=10, size=SIZE):
+        pass
     assert os.listdir(tmp_path) == []
 
 

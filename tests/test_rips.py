@@ -1,4 +1,5 @@
 """Tests of swarmphys.algorithms.rips: Rips complex, sides, fence, gaps, fictitious exceptions."""
+
 from __future__ import annotations
 
 import math
@@ -199,17 +200,21 @@ def test_ccw_angle_range():
 
 # -- fictitious exceptions (8.1.4) -------------------------------------------------------------
 
-@pytest.mark.parametrize("hi, hj, f, expected", [
-    (3, 3, 5, True),
-    (3, 4, 5, False),
-    (4, 3, 5, False),
-    (4, 4, 6, True),
-    (0, 0, 2, True),
-    (0, 1, 2, False),
-    (2, 2, 3, False),
-    (0, 0, 1, False),
-    (1, 2, 10, True),
-])
+
+@pytest.mark.parametrize(
+    "hi, hj, f, expected",
+    [
+        (3, 3, 5, True),
+        (3, 4, 5, False),
+        (4, 3, 5, False),
+        (4, 4, 6, True),
+        (0, 0, 2, True),
+        (0, 1, 2, False),
+        (2, 2, 3, False),
+        (0, 0, 1, False),
+        (1, 2, 10, True),
+    ],
+)
 def test_is_fictitious_exception(hi, hj, f, expected):
     assert is_fictitious_exception(hi, hj, f) is expected
 

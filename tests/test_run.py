@@ -1,9 +1,10 @@
 """Whole coverage runs: completion, ground-truth coverage, physical validity, termination."""
+
 from __future__ import annotations
 
 import json
-import os
 import math
+import os
 from pathlib import Path
 
 import pytest
@@ -94,8 +95,17 @@ def test_state_file_round_trip(tmp_path: Path) -> None:
     assert data["format"] == "swarmphys-state/1" and data["scenario"] == "rect-25x20"
     assert data["robot"] == {"radius": 0.25, "visibility": 5.0}
     m = data["metrics"]
-    for key in ("complete", "robots", "deployed", "removed", "failed", "steps",
-                "coverage_fraction", "bound_n_mc", "wall_time_s"):
+    for key in (
+        "complete",
+        "robots",
+        "deployed",
+        "removed",
+        "failed",
+        "steps",
+        "coverage_fraction",
+        "bound_n_mc",
+        "wall_time_s",
+    ):
         assert key in m
     assert m["bound_n_mc"] == 21
     assert m["robots"] == len(data["robots"]) == m["deployed"] - m["removed"] - m["failed"]
@@ -126,9 +136,14 @@ def test_thesis_failure_case_sa2_is_mostly_covered() -> None:
 
 
 @settings(max_examples=int(os.environ.get("SWARMPHYS_EXAMPLES", "8")), deadline=None)
-@given(w=st.floats(12, 30), h=st.floats(10, 24), pillars=st.lists(
-    st.tuples(st.floats(0.15, 0.85), st.floats(0.15, 0.85), st.floats(0.5, 2.5)), max_size=4),
-    seed=st.integers(0, 1000))
+@given(
+    w=st.floats(12, 30),
+    h=st.floats(10, 24),
+    pillars=st.lists(
+        st.tuples(st.floats(0.15, 0.85), st.floats(0.15, 0.85), st.floats(0.5, 2.5)), max_size=4
+    ),
+    seed=st.integers(0, 1000),
+)
 def test_random_rooms_with_pillars_are_covered(w, h, pillars, seed) -> None:
     """Floors nobody tuned on: a room with square pillars placed at random (kept off the base)."""
     base = (w / 2, h / 2)
@@ -137,11 +152,22 @@ def test_random_rooms_with_pillars_are_covered(w, h, pillars, seed) -> None:
         x, y = fx * w, fy * h
         if abs(x - base[0]) < size + 1.0 and abs(y - base[1]) < size + 1.0:
             continue
-        obstacles.append(((x - size / 2, y - size / 2), (x + size / 2, y - size / 2),
-                          (x + size / 2, y + size / 2), (x - size / 2, y + size / 2)))
-    scn = Scenario(name="random", boundary=((0, 0), (w, 0), (w, h), (0, h)), base_stations=(base,),
-                   robot=RobotSpec(0.1, 2.5), obstacles=tuple(obstacles),
-                   coverage=CoverageParams(seed=seed))
+        obstacles.append(
+            (
+                (x - size / 2, y - size / 2),
+                (x + size / 2, y - size / 2),
+                (x + size / 2, y + size / 2),
+                (x - size / 2, y + size / 2),
+            )
+        )
+    scn = Scenario(
+        name="random",
+        boundary=((0, 0), (w, 0), (w, h), (0, h)),
+        base_stations=(base,),
+        robot=RobotSpec(0.1, 2.5),
+        obstacles=tuple(obstacles),
+        coverage=CoverageParams(seed=seed),
+    )
     result = run_coverage(validate(scn))
     m = result.metrics
     assert m["complete"], m["incomplete_reason"]
@@ -153,8 +179,15 @@ def test_random_rooms_with_pillars_are_covered(w, h, pillars, seed) -> None:
 def _reachable_fraction(scn) -> float:
     """Share of free space connected to the base station through gaps a robot fits through."""
     from shapely.geometry import Point
+
     free = free_space(scn).buffer(-scn.robot.radius)
     parts = getattr(free, "geoms", [free])
     reach = [p for p in parts if p.distance(Point(scn.base_stations[0])) < 1e-9]
-    return min(1.0, sum(p.buffer(scn.robot.radius + scn.robot.visibility).intersection(
-        free_space(scn)).area for p in reach) / free_space(scn).area)
+    return min(
+        1.0,
+        sum(
+            p.buffer(scn.robot.radius + scn.robot.visibility).intersection(free_space(scn)).area
+            for p in reach
+        )
+        / free_space(scn).area,
+    )

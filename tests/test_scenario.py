@@ -1,4 +1,5 @@
 """Scenario loading and validation (formats.md): every shipped file loads, every bad file is refused."""
+
 from __future__ import annotations
 
 import sys
@@ -63,15 +64,32 @@ def refused(tmp_path: Path, text: str, key: str, fragment: str) -> ScenarioError
 # ------------------------------------------------------------------ shipped files
 
 EXPECTED_BUNDLED = {
-    "rect-25x20", "rect-99x65", "hall-100x60", "sa1", "sa2", "sa3", "sb", "sc", "s3",
-    "sim_001", "sim_002", "sim_003", "sim_004", "sim_005", "sim_006", "sim_007", "sim_008",
-    "sim_009", "sim_009_reachable", "sim_custom",
+    "rect-25x20",
+    "rect-99x65",
+    "hall-100x60",
+    "sa1",
+    "sa2",
+    "sa3",
+    "sb",
+    "sc",
+    "s3",
+    "sim_001",
+    "sim_002",
+    "sim_003",
+    "sim_004",
+    "sim_005",
+    "sim_006",
+    "sim_007",
+    "sim_008",
+    "sim_009",
+    "sim_009_reachable",
+    "sim_custom",
 }
 
 
 def test_bundled_set() -> None:
     names = bundled_scenarios()
-    assert EXPECTED_BUNDLED <= set(names)
+    assert set(names) >= EXPECTED_BUNDLED
     assert DEFAULT_SCENARIO in names
     assert all(p.suffix == ".toml" and p.is_file() for p in names.values())
 
@@ -121,8 +139,11 @@ def test_thesis_parameters() -> None:
 
 # ------------------------------------------------------------------ full file
 
+
 def test_full_file(tmp_path: Path) -> None:
-    text = GOOD + """
+    text = (
+        GOOD
+        + """
 [coverage]
 rules = "thesis"
 seed = 7
@@ -145,6 +166,7 @@ at = [2, 2]
 max_robots = 3
 k = 0.25
 """
+    )
     scn = load_scenario(write(tmp_path, text, "full.toml"))
     assert scn.coverage.rules == "thesis" and scn.coverage.seed == 7 and scn.coverage.directions == 4
     assert scn.coverage.p_rim == 1.0 and isinstance(scn.coverage.p_rim, float)
@@ -189,72 +211,321 @@ def test_barriers(tmp_path: Path) -> None:
 BAD = [
     # (id, old, new, key, message fragment)
     ("missing-name", 'name = "room"\n', "", "name", "missing required key"),
-    ("missing-boundary", "boundary = [[0, 0], [10, 0], [10, 8], [0, 8]]\n", "", "boundary", "missing required key"),
+    (
+        "missing-boundary",
+        "boundary = [[0, 0], [10, 0], [10, 8], [0, 8]]\n",
+        "",
+        "boundary",
+        "missing required key",
+    ),
     ("missing-bases", "base_stations = [[5.0, 4.0]]\n", "", "base_stations", "missing required key"),
     ("missing-robot", "[robot]\nradius = 0.25\nvisibility = 2.0\n", "", "robot", "missing required key"),
     ("missing-radius", "radius = 0.25\n", "", "robot.radius", "missing required key"),
     ("missing-visibility", "visibility = 2.0\n", "", "robot.visibility", "missing required key"),
     ("unknown-top", 'name = "room"\n', 'name = "room"\nbounday = 3\n', "bounday", "unknown key"),
     ("unknown-robot", "radius = 0.25\n", "radius = 0.25\nspeed = 1\n", "robot.speed", "unknown key"),
-    ("unknown-coverage", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\nsead = 1\n", "coverage.sead", "unknown key"),
-    ("unknown-event", "visibility = 2.0\n", "visibility = 2.0\n[[events]]\nat = [1, 1]\nlamda = 1\n", "events[0].lamda", "unknown key"),
-    ("unknown-dispatch", "visibility = 2.0\n", "visibility = 2.0\n[dispatch]\nK = 1\n", "dispatch.K", "unknown key"),
-    ("event-missing-at", "visibility = 2.0\n", "visibility = 2.0\n[[events]]\nlambda = 1\n", "events[0].at", "missing required key"),
-    ("self-intersecting", "[[0, 0], [10, 0], [10, 8], [0, 8]]", "[[0, 0], [10, 8], [10, 0], [0, 8]]", "boundary", "self-intersecting"),
+    (
+        "unknown-coverage",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nsead = 1\n",
+        "coverage.sead",
+        "unknown key",
+    ),
+    (
+        "unknown-event",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[[events]]\nat = [1, 1]\nlamda = 1\n",
+        "events[0].lamda",
+        "unknown key",
+    ),
+    (
+        "unknown-dispatch",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[dispatch]\nK = 1\n",
+        "dispatch.K",
+        "unknown key",
+    ),
+    (
+        "event-missing-at",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[[events]]\nlambda = 1\n",
+        "events[0].at",
+        "missing required key",
+    ),
+    (
+        "self-intersecting",
+        "[[0, 0], [10, 0], [10, 8], [0, 8]]",
+        "[[0, 0], [10, 8], [10, 0], [0, 8]]",
+        "boundary",
+        "self-intersecting",
+    ),
     ("collinear", "[[0, 0], [10, 0], [10, 8], [0, 8]]", "[[0, 0], [5, 0], [10, 0]]", "boundary", "zero area"),
-    ("two-vertices", "[[0, 0], [10, 0], [10, 8], [0, 8]]", "[[0, 0], [10, 0], [0, 0]]", "boundary", "at least 3 distinct vertices"),
-    ("repeated-vertex", "[[0, 0], [10, 0], [10, 8], [0, 8]]", "[[0, 0], [10, 0], [10, 0], [10, 8], [0, 8]]", "boundary[2]", "repeats the previous vertex"),
-    ("string-coordinate", "[10, 8], [0, 8]]", "['a', 8], [0, 8]]", "boundary[2][0]", "expected a number, got 'a'"),
-    ("bool-coordinate", "[10, 8], [0, 8]]", "[10, true], [0, 8]]", "boundary[2][1]", "expected a number, got true"),
+    (
+        "two-vertices",
+        "[[0, 0], [10, 0], [10, 8], [0, 8]]",
+        "[[0, 0], [10, 0], [0, 0]]",
+        "boundary",
+        "at least 3 distinct vertices",
+    ),
+    (
+        "repeated-vertex",
+        "[[0, 0], [10, 0], [10, 8], [0, 8]]",
+        "[[0, 0], [10, 0], [10, 0], [10, 8], [0, 8]]",
+        "boundary[2]",
+        "repeats the previous vertex",
+    ),
+    (
+        "string-coordinate",
+        "[10, 8], [0, 8]]",
+        "['a', 8], [0, 8]]",
+        "boundary[2][0]",
+        "expected a number, got 'a'",
+    ),
+    (
+        "bool-coordinate",
+        "[10, 8], [0, 8]]",
+        "[10, true], [0, 8]]",
+        "boundary[2][1]",
+        "expected a number, got true",
+    ),
     ("nan-coordinate", "[10, 8], [0, 8]]", "[10, nan], [0, 8]]", "boundary[2][1]", "finite"),
-    ("three-coordinates", "[10, 8], [0, 8]]", "[10, 8, 1], [0, 8]]", "boundary[2]", "expected a point [x, y]"),
-    ("boundary-not-list", "boundary = [[0, 0], [10, 0], [10, 8], [0, 8]]", "boundary = 5", "boundary", "expected a list of points"),
+    (
+        "three-coordinates",
+        "[10, 8], [0, 8]]",
+        "[10, 8, 1], [0, 8]]",
+        "boundary[2]",
+        "expected a point [x, y]",
+    ),
+    (
+        "boundary-not-list",
+        "boundary = [[0, 0], [10, 0], [10, 8], [0, 8]]",
+        "boundary = 5",
+        "boundary",
+        "expected a list of points",
+    ),
     ("base-coordinate", "[[5.0, 4.0]]", '[[5.0, "4"]]', "base_stations[0][1]", "expected a number, got '4'"),
-    ("robot-not-table", "[robot]\nradius = 0.25\nvisibility = 2.0\n", "robot = 1\n", "robot", "expected a table"),
+    (
+        "robot-not-table",
+        "[robot]\nradius = 0.25\nvisibility = 2.0\n",
+        "robot = 1\n",
+        "robot",
+        "expected a table",
+    ),
     ("base-outside", "[[5.0, 4.0]]", "[[5.0, 4.0], [11.0, 4.0]]", "base_stations[1]", "outside the boundary"),
-    ("base-in-obstacle", "base_stations = [[5.0, 4.0]]",
-     "obstacles = [[[4, 3], [6, 3], [6, 5], [4, 5]]]\nbase_stations = [[5.0, 4.0]]", "base_stations[0]", "inside obstacles[0]"),
+    (
+        "base-in-obstacle",
+        "base_stations = [[5.0, 4.0]]",
+        "obstacles = [[[4, 3], [6, 3], [6, 5], [4, 5]]]\nbase_stations = [[5.0, 4.0]]",
+        "base_stations[0]",
+        "inside obstacles[0]",
+    ),
     ("base-near-wall", "[[5.0, 4.0]]", "[[0.2, 4.0]]", "base_stations[0]", "closer than the robot radius"),
     ("base-on-wall", "[[5.0, 4.0]]", "[[10.0, 4.0]]", "base_stations[0]", "from a wall (the boundary)"),
-    ("base-near-obstacle", "base_stations = [[5.0, 4.0]]",
-     "obstacles = [[[5.1, 3], [6, 3], [6, 5], [5.1, 5]]]\nbase_stations = [[5.0, 4.0]]", "base_stations[0]", "obstacles[0]"),
-    ("base-near-barrier", "base_stations = [[5.0, 4.0]]",
-     "barriers = [[[5.2, 0], [5.2, 5]]]\nbase_stations = [[5.0, 4.0]]", "base_stations[0]", "barriers[0]"),
-    ("bases-overlap", "[[5.0, 4.0]]", "[[5.0, 4.0], [5.3, 4.0]]", "base_stations[1]", "overlaps base_stations[0]"),
+    (
+        "base-near-obstacle",
+        "base_stations = [[5.0, 4.0]]",
+        "obstacles = [[[5.1, 3], [6, 3], [6, 5], [5.1, 5]]]\nbase_stations = [[5.0, 4.0]]",
+        "base_stations[0]",
+        "obstacles[0]",
+    ),
+    (
+        "base-near-barrier",
+        "base_stations = [[5.0, 4.0]]",
+        "barriers = [[[5.2, 0], [5.2, 5]]]\nbase_stations = [[5.0, 4.0]]",
+        "base_stations[0]",
+        "barriers[0]",
+    ),
+    (
+        "bases-overlap",
+        "[[5.0, 4.0]]",
+        "[[5.0, 4.0], [5.3, 4.0]]",
+        "base_stations[1]",
+        "overlaps base_stations[0]",
+    ),
     ("no-bases", "[[5.0, 4.0]]", "[]", "base_stations", "at least one"),
     ("radius-zero", "radius = 0.25", "radius = 0", "robot.radius", "greater than 0"),
     ("radius-negative", "radius = 0.25", "radius = -1", "robot.radius", "greater than 0"),
     ("radius-string", "radius = 0.25", 'radius = "big"', "robot.radius", "expected a number"),
-    ("visibility-2R", "visibility = 2.0", "visibility = 0.5", "robot.visibility", "must be greater than 2*radius"),
-    ("visibility-small", "visibility = 2.0", "visibility = 0.1", "robot.visibility", "must be greater than 2*radius"),
+    (
+        "visibility-2R",
+        "visibility = 2.0",
+        "visibility = 0.5",
+        "robot.visibility",
+        "must be greater than 2*radius",
+    ),
+    (
+        "visibility-small",
+        "visibility = 2.0",
+        "visibility = 0.1",
+        "robot.visibility",
+        "must be greater than 2*radius",
+    ),
     ("malformed-toml", 'name = "room"', 'name = "room', "toml", "line"),
     ("malformed-toml-2", "[robot]", "[robot", "toml", ""),
-    ("bad-rules", "visibility = 2.0\n", 'visibility = 2.0\n[coverage]\nrules = "fast"\n', "coverage.rules", "'swarmphys' or 'thesis'"),
-    ("bad-seed", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\nseed = 1.5\n", "coverage.seed", "expected an integer"),
-    ("bool-seed", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\nseed = true\n", "coverage.seed", "expected an integer"),
-    ("bad-max-robots", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\nmax_robots = 0\n", "coverage.max_robots", "at least 1"),
-    ("bad-p-rim", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\np_rim = 1.5\n", "coverage.p_rim", "between 0 and 1"),
-    ("bad-p-failure", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\np_failure = -0.1\n", "coverage.p_failure", "between 0 and 1"),
-    ("bad-noise", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\nplacement_noise = -1\n", "coverage.placement_noise", "at least 0"),
-    ("bad-touch", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\ntouch_sensors = 0\n", "coverage.touch_sensors", "at least 1"),
-    ("bad-directions", "visibility = 2.0\n", "visibility = 2.0\n[coverage]\ndirections = 3\n", "coverage.directions", "at least 4"),
-    ("bad-lambda", "visibility = 2.0\n", "visibility = 2.0\n[[events]]\nat = [1, 1]\nlambda = 0\n", "events[0].lambda", "greater than 0"),
-    ("bad-threshold", "visibility = 2.0\n", "visibility = 2.0\n[[events]]\nat = [1, 1]\nthreshold = -1\n", "events[0].threshold", "greater than 0"),
-    ("bad-event-at", "visibility = 2.0\n", "visibility = 2.0\n[[events]]\nat = 3\n", "events[0].at", "expected a point"),
-    ("bad-k", "visibility = 2.0\n", "visibility = 2.0\n[dispatch]\nk = 1\n", "dispatch.k", "strictly between 0 and 1"),
-    ("bad-dispatch-max", "visibility = 2.0\n", "visibility = 2.0\n[dispatch]\nmax_robots = 0\n", "dispatch.max_robots", "at least 1"),
+    (
+        "bad-rules",
+        "visibility = 2.0\n",
+        'visibility = 2.0\n[coverage]\nrules = "fast"\n',
+        "coverage.rules",
+        "'swarmphys' or 'thesis'",
+    ),
+    (
+        "bad-seed",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nseed = 1.5\n",
+        "coverage.seed",
+        "expected an integer",
+    ),
+    (
+        "bool-seed",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nseed = true\n",
+        "coverage.seed",
+        "expected an integer",
+    ),
+    (
+        "bad-max-robots",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nmax_robots = 0\n",
+        "coverage.max_robots",
+        "at least 1",
+    ),
+    (
+        "bad-p-rim",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\np_rim = 1.5\n",
+        "coverage.p_rim",
+        "between 0 and 1",
+    ),
+    (
+        "bad-p-failure",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\np_failure = -0.1\n",
+        "coverage.p_failure",
+        "between 0 and 1",
+    ),
+    (
+        "bad-noise",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nplacement_noise = -1\n",
+        "coverage.placement_noise",
+        "at least 0",
+    ),
+    (
+        "bad-touch",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\ntouch_sensors = 0\n",
+        "coverage.touch_sensors",
+        "at least 1",
+    ),
+    (
+        "bad-directions",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\ndirections = 3\n",
+        "coverage.directions",
+        "at least 4",
+    ),
+    (
+        "bad-lambda",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[[events]]\nat = [1, 1]\nlambda = 0\n",
+        "events[0].lambda",
+        "greater than 0",
+    ),
+    (
+        "bad-threshold",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[[events]]\nat = [1, 1]\nthreshold = -1\n",
+        "events[0].threshold",
+        "greater than 0",
+    ),
+    (
+        "bad-event-at",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[[events]]\nat = 3\n",
+        "events[0].at",
+        "expected a point",
+    ),
+    (
+        "bad-k",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[dispatch]\nk = 1\n",
+        "dispatch.k",
+        "strictly between 0 and 1",
+    ),
+    (
+        "bad-dispatch-max",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[dispatch]\nmax_robots = 0\n",
+        "dispatch.max_robots",
+        "at least 1",
+    ),
     ("bad-name", 'name = "room"', 'name = "my room"', "name", "letters, digits"),
     ("empty-name", 'name = "room"', 'name = ""', "name", "must not be empty"),
     ("name-not-string", 'name = "room"', "name = 3", "name", "expected a string"),
-    ("obstacle-outside", "base_stations", "obstacles = [[[20, 20], [22, 20], [22, 22]]]\nbase_stations", "obstacles[0]", "lies outside the boundary"),
-    ("obstacle-outside-touching", "base_stations", "obstacles = [[[10, 0], [12, 0], [12, 2]]]\nbase_stations", "obstacles[0]", "lies outside the boundary"),
-    ("obstacle-two-points", "base_stations", "obstacles = [[[1, 1], [2, 2]]]\nbase_stations", "obstacles[0]", "at least 3 distinct vertices"),
-    ("obstacle-bowtie", "base_stations", "obstacles = [[[1, 1], [3, 3], [3, 1], [1, 3]]]\nbase_stations", "obstacles[0]", "self-intersecting"),
-    ("obstacle-coordinate", "base_stations", "obstacles = [[[1, 1], [3, 1], [3, 'x']]]\nbase_stations", "obstacles[0][2][1]", "expected a number, got 'x'"),
-    ("no-free-space", "base_stations", "obstacles = [[[-1, -1], [11, -1], [11, 9], [-1, 9]]]\nbase_stations", "obstacles", "no free space"),
-    ("barrier-one-point", "base_stations", "barriers = [[[1, 1]]]\nbase_stations", "barriers[0]", "at least 2 points"),
-    ("barrier-outside", "base_stations", "barriers = [[[11, 1], [12, 1]]]\nbase_stations", "barriers[0]", "lies outside the boundary"),
-    ("barrier-repeat", "base_stations", "barriers = [[[1, 1], [1, 1], [2, 2]]]\nbase_stations", "barriers[0][1]", "repeats the previous point"),
+    (
+        "obstacle-outside",
+        "base_stations",
+        "obstacles = [[[20, 20], [22, 20], [22, 22]]]\nbase_stations",
+        "obstacles[0]",
+        "lies outside the boundary",
+    ),
+    (
+        "obstacle-outside-touching",
+        "base_stations",
+        "obstacles = [[[10, 0], [12, 0], [12, 2]]]\nbase_stations",
+        "obstacles[0]",
+        "lies outside the boundary",
+    ),
+    (
+        "obstacle-two-points",
+        "base_stations",
+        "obstacles = [[[1, 1], [2, 2]]]\nbase_stations",
+        "obstacles[0]",
+        "at least 3 distinct vertices",
+    ),
+    (
+        "obstacle-bowtie",
+        "base_stations",
+        "obstacles = [[[1, 1], [3, 3], [3, 1], [1, 3]]]\nbase_stations",
+        "obstacles[0]",
+        "self-intersecting",
+    ),
+    (
+        "obstacle-coordinate",
+        "base_stations",
+        "obstacles = [[[1, 1], [3, 1], [3, 'x']]]\nbase_stations",
+        "obstacles[0][2][1]",
+        "expected a number, got 'x'",
+    ),
+    (
+        "no-free-space",
+        "base_stations",
+        "obstacles = [[[-1, -1], [11, -1], [11, 9], [-1, 9]]]\nbase_stations",
+        "obstacles",
+        "no free space",
+    ),
+    (
+        "barrier-one-point",
+        "base_stations",
+        "barriers = [[[1, 1]]]\nbase_stations",
+        "barriers[0]",
+        "at least 2 points",
+    ),
+    (
+        "barrier-outside",
+        "base_stations",
+        "barriers = [[[11, 1], [12, 1]]]\nbase_stations",
+        "barriers[0]",
+        "lies outside the boundary",
+    ),
+    (
+        "barrier-repeat",
+        "base_stations",
+        "barriers = [[[1, 1], [1, 1], [2, 2]]]\nbase_stations",
+        "barriers[0][1]",
+        "repeats the previous point",
+    ),
 ]
 
 
@@ -264,8 +535,12 @@ def test_refused(tmp_path: Path, old: str, new: str, key: str, fragment: str) ->
 
 
 def test_unknown_key_hint(tmp_path: Path) -> None:
-    err = refused(tmp_path, variant("visibility = 2.0\n", "visibility = 2.0\n[coverage]\nsead = 1\n"),
-                  "coverage.sead", "unknown key")
+    err = refused(
+        tmp_path,
+        variant("visibility = 2.0\n", "visibility = 2.0\n[coverage]\nsead = 1\n"),
+        "coverage.sead",
+        "unknown key",
+    )
     assert "seed" in err.problem
 
 
@@ -296,6 +571,7 @@ def test_missing_file_refused(tmp_path: Path) -> None:
 
 
 # ------------------------------------------------------------------ overrides
+
 
 def test_overrides_apply(tmp_path: Path) -> None:
     path = write(tmp_path, GOOD, "good.toml")
@@ -340,8 +616,12 @@ def test_with_overrides_on_scenario() -> None:
 
 
 def test_validate_in_memory() -> None:
-    scn = Scenario(name="mem", boundary=((0, 0), (4, 0), (4, 4), (0, 4)), base_stations=((2, 2),),
-                   robot=RobotSpec(0.1, 1.0))
+    scn = Scenario(
+        name="mem",
+        boundary=((0, 0), (4, 0), (4, 4), (0, 4)),
+        base_stations=((2, 2),),
+        robot=RobotSpec(0.1, 1.0),
+    )
     assert validate(scn) is scn
     with pytest.raises(ScenarioError) as info:
         validate(replace(scn, base_stations=((0.05, 2),)))
@@ -350,15 +630,21 @@ def test_validate_in_memory() -> None:
 
 # ------------------------------------------------------------------ property
 
+
 @settings(max_examples=60, deadline=None)
 @given(
-    x0=st.floats(-1000, 1000), y0=st.floats(-1000, 1000),
-    w=st.floats(0.5, 500), h=st.floats(0.5, 500),
-    radius_frac=st.floats(0.01, 0.2), vis_factor=st.floats(2.1, 50),
-    u=st.floats(0.0, 1.0), v=st.floats(0.0, 1.0),
+    x0=st.floats(-1000, 1000),
+    y0=st.floats(-1000, 1000),
+    w=st.floats(0.5, 500),
+    h=st.floats(0.5, 500),
+    radius_frac=st.floats(0.01, 0.2),
+    vis_factor=st.floats(2.1, 50),
+    u=st.floats(0.0, 1.0),
+    v=st.floats(0.0, 1.0),
 )
-def test_random_rectangles_validate(x0: float, y0: float, w: float, h: float, radius_frac: float,
-                                    vis_factor: float, u: float, v: float) -> None:
+def test_random_rectangles_validate(
+    x0: float, y0: float, w: float, h: float, radius_frac: float, vis_factor: float, u: float, v: float
+) -> None:
     radius = radius_frac * min(w, h)  # < w/2, h/2: room for a base
     margin = radius * 1.001 + 1e-9
     bx = x0 + margin + u * (w - 2 * margin)

@@ -1,4 +1,5 @@
 """Tests of swarmphys.sensing: who sees whom (range, walls) and bearings in each robot's own frame."""
+
 from __future__ import annotations
 
 import math
@@ -68,8 +69,11 @@ def test_robots_do_not_occlude_each_other():
 @pytest.mark.parametrize("angle", [0.0, 0.7, -2.3])
 def test_neighbours_need_distance_strictly_below_range(r_v, angle):
     u = (math.cos(angle), math.sin(angle))
-    pos = {1: (0.0, 0.0), 2: (0.99 * r_v * u[0], 0.99 * r_v * u[1]),
-           3: (-1.01 * r_v * u[0], -1.01 * r_v * u[1])}
+    pos = {
+        1: (0.0, 0.0),
+        2: (0.99 * r_v * u[0], 0.99 * r_v * u[1]),
+        3: (-1.01 * r_v * u[0], -1.01 * r_v * u[1]),
+    }
     _, cam = make(pos, r_v=r_v)
     assert cam.neighbours(1) == [2]
     assert cam.neighbours(2) == [1]

@@ -1,4 +1,5 @@
 """Tests of swarmphys.world: touch events, sensor indices, parking, and walls stopping bodies."""
+
 from __future__ import annotations
 
 import math
@@ -17,8 +18,9 @@ N_SENSORS = 8
 # (heading, wall as a function of R, unit push direction, expected sensor)
 WALL_CASES = [
     pytest.param(0.0, lambda R: ((10 * R, -5 * R), (10 * R, 5 * R)), (1.0, 0.0), 0, id="wall+x-heading0"),
-    pytest.param(math.pi / 2, lambda R: ((10 * R, -5 * R), (10 * R, 5 * R)), (1.0, 0.0), 6,
-                 id="wall+x-heading90"),
+    pytest.param(
+        math.pi / 2, lambda R: ((10 * R, -5 * R), (10 * R, 5 * R)), (1.0, 0.0), 6, id="wall+x-heading90"
+    ),
     pytest.param(0.0, lambda R: ((-5 * R, 10 * R), (5 * R, 10 * R)), (0.0, 1.0), 2, id="wall+y-heading0"),
 ]
 

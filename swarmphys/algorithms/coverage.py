@@ -12,24 +12,24 @@ are repaired locally and open fence sides wait in a priority queue, so the work 
 robot does not grow with the swarm. `incremental=False` recomputes everything every cycle
 (the baseline the benchmarks compare against).
 """
+
 from __future__ import annotations
 
 import heapq
 import itertools
 import math
 from collections import deque
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Iterable, Mapping
 
 import networkx as nx
 import numpy as np
 
 from ..snapshot import EdgeKind
 from .placement import BisectorDrive, Drive, RayDrive, edge_drive_swarmphys, edge_drive_thesis
-from .rips import (angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception,
-                   uncovered_sides)
+from .rips import angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception, uncovered_sides
 
-__all__ = ["EdgeItem", "GapItem", "Expansion", "Outcome", "CoveragePlanner", "RULES"]
+__all__ = ["RULES", "CoveragePlanner", "EdgeItem", "Expansion", "GapItem", "Outcome"]
 
 RULES = ("swarmphys", "thesis")
 _TWO_PI = 2.0 * math.pi
@@ -85,8 +85,9 @@ class Outcome:
 class CoveragePlanner:
     """Chooses the next expansion from bearings, neighbour ids and touch events only."""
 
-    def __init__(self, rules: str = "swarmphys", directions: int = 8, seed: int = 1,
-                 incremental: bool = True) -> None:
+    def __init__(
+        self, rules: str = "swarmphys", directions: int = 8, seed: int = 1, incremental: bool = True
+    ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
         self.rules = rules
@@ -122,8 +123,8 @@ class CoveragePlanner:
         self._gap_dirty.add(sid)
         return sid
 
-    def graph(self) -> nx.Graph:
-        g = nx.Graph()
+    def graph(self) -> nx.Graph[int]:
+        g: nx.Graph[int] = nx.Graph()
         g.add_nodes_from(self.b)
         g.add_edges_from((a, c) for a, ns in self.b.items() for c in ns if a < c)
         return g
@@ -254,8 +255,10 @@ class CoveragePlanner:
         ba, bc = self.b[a], self.b[c]
 
         def touched(node: int, other_bearing: float, want: int) -> bool:
-            return any((1 if ccw_angle(other_bearing, d) < math.pi else -1) == want
-                       for d in self._wall_dirs(node))
+            return any(
+                (1 if ccw_angle(other_bearing, d) < math.pi else -1) == want for d in self._wall_dirs(node)
+            )
+
         return touched(a, ba[c], side) and touched(c, bc[a], -side)
 
     def _driver(self, item: Item) -> int:
@@ -292,7 +295,7 @@ class CoveragePlanner:
         fs = fence_subcomplex(self.b, self._is_obstacle)  # Algorithm 3 over the whole network
         self._uncovered = {}
         for a, c, side in sorted(fs.fence | fs.obstacle):
-            self._uncovered[(a, c)] = self._uncovered.get((a, c), ()) + (side,)
+            self._uncovered[(a, c)] = (*self._uncovered.get((a, c), ()), side)
         for a, c, side in sorted(fs.fence):
             self._push(EdgeItem(a, c, side))
         self.closed.update(EdgeItem(*o) for o in fs.obstacle)
@@ -300,8 +303,9 @@ class CoveragePlanner:
 
     def _is_obstacle(self, a: int, c: int, side: int) -> bool:
         """A side tried and found blocked, or (thesis) one whose robots both touch a wall there."""
-        return EdgeItem(a, c, side) in self.closed or \
-            (self.rules == "thesis" and self._thesis_obstacle(a, c, side))
+        return EdgeItem(a, c, side) in self.closed or (
+            self.rules == "thesis" and self._thesis_obstacle(a, c, side)
+        )
 
     # -- gaps: expansion from {i} in F0 -----------------------------------------------------
     def _gap_items(self, node: int) -> list[GapItem]:
@@ -382,10 +386,7 @@ class CoveragePlanner:
         else:
             rule = edge_drive_swarmphys if self.rules == "swarmphys" else edge_drive_thesis
             drive = rule(b, item.a, item.b, item.side)
-            if isinstance(drive, BisectorDrive):
-                keep = (drive.i, drive.j, drive.k)
-            else:
-                keep = (item.a, item.b)
+            keep = (drive.i, drive.j, drive.k) if isinstance(drive, BisectorDrive) else (item.a, item.b)
         return Expansion(item, self.path_to(driver), drive, keep)
 
     def accepts(self, outcome: Outcome) -> bool:
@@ -406,8 +407,12 @@ class CoveragePlanner:
         first driver had no room at all is tried once more from its other end: a wall end right
         beside one robot need not block the other (so each side costs at most two drives).
         The retry is a swarmphys rule; the thesis rules close the side at once."""
-        if self.rules == "swarmphys" and isinstance(item, EdgeItem) and not outcome.room \
-                and item not in self._alt:
+        if (
+            self.rules == "swarmphys"
+            and isinstance(item, EdgeItem)
+            and not outcome.room
+            and item not in self._alt
+        ):
             first = self._driver(item)
             other = item.b if first == item.a else item.a
             if other in self.hop:
@@ -433,8 +438,11 @@ class CoveragePlanner:
                     out[(a, c)] = EdgeKind.FENCE
                 elif unc:
                     out[(a, c)] = EdgeKind.OBSTACLE
-                elif a in self.hop and c in self.hop and \
-                        is_fictitious_exception(self.hop[a], self.hop[c], f_distance):
+                elif (
+                    a in self.hop
+                    and c in self.hop
+                    and is_fictitious_exception(self.hop[a], self.hop[c], f_distance)
+                ):
                     out[(a, c)] = EdgeKind.FROZEN
                 else:
                     out[(a, c)] = EdgeKind.NORMAL

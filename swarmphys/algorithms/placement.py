@@ -4,6 +4,7 @@ A drive says, in the robots' own terms, where the new robot should end ("on the 
 i and j, where the links to both are about to break"). The controller realises it physically;
 the planner never sees a coordinate.
 """
+
 from __future__ import annotations
 
 import math
@@ -12,8 +13,14 @@ from dataclasses import dataclass
 from .rips import Bearings, next_neighbour
 
 __all__ = [
-    "ApexDrive", "BisectorDrive", "RaysMeet", "RayDrive", "Drive",
-    "edge_drive_swarmphys", "edge_drive_thesis", "CORNER_ANGLE",
+    "CORNER_ANGLE",
+    "ApexDrive",
+    "BisectorDrive",
+    "Drive",
+    "RayDrive",
+    "RaysMeet",
+    "edge_drive_swarmphys",
+    "edge_drive_thesis",
 ]
 
 CORNER_ANGLE = 2.0 * math.pi / 3.0  # Fig. 8.4: bisect when the neighbouring fence edge is closer
@@ -61,7 +68,9 @@ class RayDrive:
 Drive = ApexDrive | BisectorDrive | RaysMeet | RayDrive
 
 
-def _wedges(b: Bearings, i: int, j: int, side: int) -> tuple[tuple[int, float] | None, tuple[int, float] | None]:
+def _wedges(
+    b: Bearings, i: int, j: int, side: int
+) -> tuple[tuple[int, float] | None, tuple[int, float] | None]:
     """The neighbour met first turning into the free side at i (from j) and at j (from i)."""
     at_i = next_neighbour(b, i, j, side)
     at_j = next_neighbour(b, j, i, -side)  # the left of i->j is the right of j->i

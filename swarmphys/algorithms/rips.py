@@ -3,16 +3,28 @@
 `Bearings` maps every node to {neighbour: bearing of that neighbour in the node's own frame}.
 Nothing here knows a coordinate: sides come from the sign of angles a node measures itself.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Iterable, Mapping
 
 __all__ = [
-    "Bearings", "RipsComplex", "rips_complex", "side_of", "covered_sides", "uncovered_sides",
-    "fence_sides", "ccw_angle", "Gap", "angular_gaps", "next_neighbour", "is_fictitious_exception",
-    "FenceSubcomplex", "fence_subcomplex",
+    "Bearings",
+    "FenceSubcomplex",
+    "Gap",
+    "RipsComplex",
+    "angular_gaps",
+    "ccw_angle",
+    "covered_sides",
+    "fence_sides",
+    "fence_subcomplex",
+    "is_fictitious_exception",
+    "next_neighbour",
+    "rips_complex",
+    "side_of",
+    "uncovered_sides",
 ]
 
 Bearings = Mapping[int, Mapping[int, float]]
@@ -67,7 +79,7 @@ def uncovered_sides(b: Bearings, i: int, j: int) -> list[int]:
 
 def fence_sides(b: Bearings) -> set[tuple[int, int, int]]:
     """Every (i, j, side) with i < j whose side has no 2-simplex: the raw fence of 8.1.2."""
-    out = set()
+    out: set[tuple[int, int, int]] = set()
     for i, ns in b.items():
         for j in ns:
             if i < j:
@@ -106,7 +118,7 @@ def angular_gaps(b: Bearings, i: int) -> list[Gap]:
     if len(ns) == 1:
         return [Gap(i, ns[0], ns[0], _TWO_PI)]
     gaps = []
-    for a, c in zip(ns, ns[1:] + ns[:1]):
+    for a, c in zip(ns, ns[1:] + ns[:1], strict=True):
         w = ccw_angle(b[i][a], b[i][c])
         if w <= _EPS:
             continue
@@ -129,21 +141,32 @@ class FenceSubcomplex:
     exceptions: frozenset[tuple[int, int]]
 
 
-def fence_subcomplex(b: Bearings, is_obstacle: Callable[[int, int, int], bool],
-                     hop: Mapping[int, int] | None = None, f_distance: int | None = None) -> FenceSubcomplex:
+def fence_subcomplex(
+    b: Bearings,
+    is_obstacle: Callable[[int, int, int], bool],
+    hop: Mapping[int, int] | None = None,
+    f_distance: int | None = None,
+) -> FenceSubcomplex:
     """fenceSubcomplex (Algorithm 3): every uncovered side of an edge that is not an exception
     goes to O if `is_obstacle(i, j, side)` (tried and blocked, or touching a wall) else to F.
 
     With hop labels and f_distance, edges deep inside the network are fictitious exceptions
     (8.1.4) and are not examined at all: the frontier-only computation.
     """
-    fence, obstacle, exceptions = set(), set(), set()
+    fence: set[tuple[int, int, int]] = set()
+    obstacle: set[tuple[int, int, int]] = set()
+    exceptions: set[tuple[int, int]] = set()
     for i, ns in b.items():
         for j in ns:
             if i >= j:
                 continue
-            if hop is not None and f_distance is not None and i in hop and j in hop \
-                    and is_fictitious_exception(hop[i], hop[j], f_distance):
+            if (
+                hop is not None
+                and f_distance is not None
+                and i in hop
+                and j in hop
+                and is_fictitious_exception(hop[i], hop[j], f_distance)
+            ):
                 exceptions.add((i, j))
                 continue
             for s in uncovered_sides(b, i, j):

@@ -4,6 +4,7 @@ The thesis drives robots with a bearing-based visual-homing controller and assum
 always converges (7.2.2). Here the controller's output is a velocity toward the target set
 on a DYNAMIC pymunk body every step, so walls and other bodies really stop it.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,8 +38,9 @@ class DiscRobot:
     def max_speed(self, dt: float) -> float:
         return self.max_step * self.radius / dt
 
-    def velocity_toward(self, position: tuple[float, float], target: tuple[float, float],
-                        dt: float) -> tuple[float, float]:
+    def velocity_toward(
+        self, position: tuple[float, float], target: tuple[float, float], dt: float
+    ) -> tuple[float, float]:
         """Velocity that reaches target without overshoot, capped at max_speed."""
         dx, dy = target[0] - position[0], target[1] - position[1]
         dist = math.hypot(dx, dy)

@@ -3,6 +3,7 @@
 pygame is imported lazily, inside the functions and classes, so importing
 :mod:`swarmphys` or this package never needs pygame.
 """
+
 from __future__ import annotations
 
 import os
@@ -17,12 +18,12 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..scenario import Scenario
     from ..snapshot import Snapshot
 
-__all__ = ["FrameRenderer", "Recorder", "VideoWriter", "open_writer", "save_png", "render_png"]
+__all__ = ["FrameRenderer", "Recorder", "VideoWriter", "open_writer", "render_png", "save_png"]
 
 
 def render_png(
-    scn: "Scenario",
-    snapshot: "Snapshot",
+    scn: Scenario,
+    snapshot: Snapshot,
     path: str | os.PathLike[str],
     size: tuple[int, int] = (960, 720),
 ) -> Path:

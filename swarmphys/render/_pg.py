@@ -4,6 +4,7 @@ Nothing in :mod:`swarmphys.render` imports pygame at module level, so ``import s
 (and ``import swarmphys.render``) never needs pygame; the first renderer or writer that
 needs it calls :func:`pygame_module`.
 """
+
 from __future__ import annotations
 
 import os

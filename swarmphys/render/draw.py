@@ -7,10 +7,12 @@ of the visibility layer and a few draw calls per robot and per edge.
 
 pygame is imported lazily (see :mod:`swarmphys.render._pg`).
 """
+
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable, Sequence
+from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -18,7 +20,7 @@ from ..scenario import Point, Scenario
 from ..snapshot import EdgeKind, Snapshot
 from ._pg import even, pygame_module
 
-__all__ = ["FrameRenderer", "COLORS", "EDGE_COLORS"]
+__all__ = ["COLORS", "EDGE_COLORS", "FrameRenderer"]
 
 RGB = tuple[int, int, int]
 
@@ -64,7 +66,9 @@ class FrameRenderer:
     a caption strip with a margin, keeping the aspect ratio, y axis pointing up.
     """
 
-    def __init__(self, scn: Scenario, size: tuple[int, int] = (960, 720), *, margin: int | None = None) -> None:
+    def __init__(
+        self, scn: Scenario, size: tuple[int, int] = (960, 720), *, margin: int | None = None
+    ) -> None:
         pg = pygame_module()
         self.scn = scn
         w, h = even(size[0], 16), even(size[1], 16)
@@ -85,7 +89,9 @@ class FrameRenderer:
         self.scale = float(min(avail_w / span[0], avail_h / span[1]))  # pixels per metre
         cx, cy = (lo + hi) / 2.0
         self._sx0 = w / 2.0 - cx * self.scale  # screen x = sx0 + x * scale
-        self._sy0 = self.caption_height + self.margin + avail_h / 2.0 + cy * self.scale  # screen y = sy0 - y*scale
+        self._sy0 = (
+            self.caption_height + self.margin + avail_h / 2.0 + cy * self.scale
+        )  # screen y = sy0 - y*scale
 
         # Line widths (pixels).
         self.wall_width = max(2, round(min(w, h) / 240))
@@ -105,10 +111,14 @@ class FrameRenderer:
         self._free_mask = pg.Surface((w, h), pg.SRCALPHA)
         self._free_mask.fill((255, 255, 255, 0))
         if len(scn.boundary) >= 3:
-            pg.draw.polygon(self._free_mask, (255, 255, 255, 255), [self.world_to_screen(*p) for p in scn.boundary])
+            pg.draw.polygon(
+                self._free_mask, (255, 255, 255, 255), [self.world_to_screen(*p) for p in scn.boundary]
+            )
             for poly in scn.obstacles:
                 if len(poly) >= 3:
-                    pg.draw.polygon(self._free_mask, (255, 255, 255, 0), [self.world_to_screen(*p) for p in poly])
+                    pg.draw.polygon(
+                        self._free_mask, (255, 255, 255, 0), [self.world_to_screen(*p) for p in poly]
+                    )
         else:
             self._free_mask.fill((255, 255, 255, 255))
         self._vis_layer = pg.Surface((w, h), pg.SRCALPHA)
@@ -118,7 +128,7 @@ class FrameRenderer:
 
     def world_to_screen(self, x: float, y: float) -> tuple[int, int]:
         """Pixel (column, row) of the world point (x, y)."""
-        return (int(round(self._sx0 + x * self.scale)), int(round(self._sy0 - y * self.scale)))
+        return (round(self._sx0 + x * self.scale), round(self._sy0 - y * self.scale))
 
     def world_to_screen_array(self, points: np.ndarray | Sequence[Point]) -> np.ndarray:
         """Vectorised :meth:`world_to_screen`: (n, 2) world -> (n, 2) int pixels."""
@@ -138,14 +148,14 @@ class FrameRenderer:
         pg = pygame_module()
         surf = self._background.copy()
         snap = snapshot
-        n = int(len(snap.ids))
+        n = len(snap.ids)
         pos = np.asarray(snap.positions, dtype=float).reshape(-1, 2)
         spos = self.world_to_screen_array(pos)
         alive = np.asarray(snap.alive, dtype=bool).reshape(-1)
         alive_idx = np.flatnonzero(alive)
 
         # 1. visibility disks: one alpha layer, clipped to free space, blended once.
-        rv = int(round(self.length_to_pixels(snap.visibility)))
+        rv = round(self.length_to_pixels(snap.visibility))
         if rv >= 1 and alive_idx.size:
             layer = self._vis_layer
             layer.fill((0, 0, 0, 0))
@@ -158,7 +168,7 @@ class FrameRenderer:
 
         # 2. walls (thick dark lines, obstacle outlines included) and base-station markers.
         self._draw_walls(surf)
-        body_r = max(2, int(round(self.length_to_pixels(snap.radius))))
+        body_r = max(2, round(self.length_to_pixels(snap.radius)))
         for p in self._base_markers:
             pg.draw.circle(surf, COLORS["base"], p, body_r + 3, 1)
 
@@ -175,7 +185,7 @@ class FrameRenderer:
                 a = spos[edges[sel, 0]].tolist()
                 b = spos[edges[sel, 1]].tolist()
                 line = pg.draw.line
-                for p, q in zip(a, b):
+                for p, q in zip(a, b, strict=True):
                     line(surf, color, p, q, self.edge_width)
 
         # 4. robot bodies at true size.
@@ -221,7 +231,7 @@ class FrameRenderer:
                 c, s = np.cos(a), -np.sin(a)  # screen y points down
                 p0 = spos[idx] + np.stack([c, s], axis=1) * (0.4 * r)
                 p1 = spos[idx] + np.stack([c, s], axis=1) * (0.95 * r)
-                for u, v in zip(np.rint(p0).tolist(), np.rint(p1).tolist()):
+                for u, v in zip(np.rint(p0).tolist(), np.rint(p1).tolist(), strict=True):
                     line(surf, COLORS["tick"], u, v, tick_w)
 
         bodies(plain, COLORS["body"])
@@ -231,7 +241,7 @@ class FrameRenderer:
 
         dead = np.flatnonzero(~alive)
         if dead.size:
-            d = max(3, int(round(r * 0.8)))
+            d = max(3, round(r * 0.8))
             wdt = max(2, r // 3)
             col = COLORS["failed"]
             for x, y in spos[dead].tolist():
@@ -241,7 +251,7 @@ class FrameRenderer:
     def caption_text(self, snap: Snapshot, n_alive: int | None = None, n: int | None = None) -> str:
         """The caption line of ``snap``: name, step, cycle, robots alive, coverage, caption."""
         if n is None:
-            n = int(len(snap.ids))
+            n = len(snap.ids)
         if n_alive is None:
             n_alive = int(np.count_nonzero(snap.alive))
         parts = [
@@ -267,7 +277,9 @@ class FrameRenderer:
         ch = self.caption_height
         pg.draw.rect(surf, COLORS["caption_bg"], (0, 0, w, ch))
         pg.draw.line(surf, COLORS["caption_line"], (0, ch - 1), (w, ch - 1), 1)
-        text = self._font.render(self.caption_text(snap, n_alive, n), True, COLORS["caption_text"], COLORS["caption_bg"])
+        text = self._font.render(
+            self.caption_text(snap, n_alive, n), True, COLORS["caption_text"], COLORS["caption_bg"]
+        )
         surf.blit(text, (6, (ch - text.get_height()) // 2 + 1), area=pg.Rect(0, 0, w - 12, ch))
 
     def render_many(self, snapshots: Iterable[Snapshot]) -> Iterable[Any]:

@@ -1,4 +1,5 @@
 """Recorder: turns the snapshots of a running simulation into a video, frame by frame."""
+
 from __future__ import annotations
 
 import os
@@ -21,26 +22,32 @@ class Recorder:
     Use as a context manager: on an exception nothing is left at the output path.
     """
 
-    def __init__(self, scn: "Scenario", path: str | os.PathLike[str], fps: float = 30.0,
-                 size: tuple[int, int] = (960, 720)) -> None:
+    def __init__(
+        self,
+        scn: Scenario,
+        path: str | os.PathLike[str],
+        fps: float = 30.0,
+        size: tuple[int, int] = (960, 720),
+    ) -> None:
         self.renderer = FrameRenderer(scn, size=size)
         self.writer = open_writer(path, fps=fps, size=self.renderer.size)
         self.path = Path(path)
-        self.last: "Snapshot | None" = None
+        self.last: Snapshot | None = None
 
-    def __call__(self, snapshot: "Snapshot") -> None:
+    def __call__(self, snapshot: Snapshot) -> None:
         self.last = snapshot
         self.writer.add(self.renderer.render(snapshot))
 
-    def finish(self, final: "Snapshot | None" = None, hold: int = 0) -> Path:
+    def finish(self, final: Snapshot | None = None, hold: int = 0) -> Path:
         """Append the final frame `hold` times (a still at the end), then close the file."""
-        for _ in range(hold if final is not None else 0):
-            self.writer.add(self.renderer.render(final))
+        if final is not None:
+            for _ in range(hold):
+                self.writer.add(self.renderer.render(final))
         return self.writer.close()
 
-    def __enter__(self) -> "Recorder":
+    def __enter__(self) -> Recorder:
         return self
 
-    def __exit__(self, exc_type, exc, tb) -> None:
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: object) -> None:
         if exc_type is not None:
             self.writer.abort()

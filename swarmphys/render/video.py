@@ -5,8 +5,10 @@ it into place (``os.replace``) only when it is closed successfully; if the ``wit
 raises (or :meth:`VideoWriter.abort` is called) the temporary file is deleted and nothing
 half-written is left behind.  PNG stills go the same way (:func:`save_png`).
 """
+
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import tempfile
@@ -17,7 +19,7 @@ import numpy as np
 
 from ._pg import even, pygame_module
 
-__all__ = ["VideoWriter", "open_writer", "save_png", "SUPPORTED_EXTENSIONS"]
+__all__ = ["SUPPORTED_EXTENSIONS", "VideoWriter", "open_writer", "save_png"]
 
 SUPPORTED_EXTENSIONS = (".mp4", ".gif")
 
@@ -32,7 +34,8 @@ def _is_surface(frame: Any) -> bool:
 
 def _frame_size(frame: Any) -> tuple[int, int]:
     if _is_surface(frame):
-        return tuple(frame.get_size())  # type: ignore[return-value]
+        w, h = frame.get_size()
+        return (int(w), int(h))
     a = np.asarray(frame)
     return (int(a.shape[1]), int(a.shape[0]))
 
@@ -71,10 +74,8 @@ def _temp_path(final: Path, suffix: str) -> Path:
 
 def _unlink_quietly(p: Path | None) -> None:
     if p is not None:
-        try:
+        with contextlib.suppress(FileNotFoundError):
             os.unlink(p)
-        except FileNotFoundError:
-            pass
 
 
 class VideoWriter:
@@ -182,10 +183,8 @@ class VideoWriter:
         if _is_surface(frame) and (fw, fh) == (tw, th):
             return pygame_module().image.tobytes(frame, "RGB")
         a = _to_rgb_array(frame)
-        if tw <= fw <= tw + 1 and th <= fh <= th + 1:
-            a = a[:th, :tw]  # odd size: drop the spare row/column
-        else:
-            a = _resize_rgb(a, (tw, th))
+        # an odd size drops the spare row/column; anything else is resized
+        a = a[:th, :tw] if tw <= fw <= tw + 1 and th <= fh <= th + 1 else _resize_rgb(a, (tw, th))
         return np.ascontiguousarray(a)
 
     def _add_mp4(self, frame: Any) -> None:
@@ -273,16 +272,14 @@ class VideoWriter:
         """Stop without writing: the temporary file is deleted, the final path untouched."""
         gen, self._gen = self._gen, None
         if gen is not None:
-            try:
+            with contextlib.suppress(Exception):
                 gen.close()
-            except Exception:
-                pass
         self._gif, self._gif_last = [], None
         _unlink_quietly(self._tmp)
         self._tmp = None
         self._closed = True
 
-    def __enter__(self) -> "VideoWriter":
+    def __enter__(self) -> VideoWriter:
         return self
 
     def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
@@ -302,7 +299,9 @@ class VideoWriter:
         return f"VideoWriter({str(self.path)!r}, fps={self.fps:g}, size={self._size}, frames={self._frames})"
 
 
-def open_writer(path: str | os.PathLike[str], fps: float = 30.0, size: tuple[int, int] | None = None) -> VideoWriter:
+def open_writer(
+    path: str | os.PathLike[str], fps: float = 30.0, size: tuple[int, int] | None = None
+) -> VideoWriter:
     """A :class:`VideoWriter` for ``path``: MP4 or GIF by extension, anything else ``ValueError``."""
     return VideoWriter(path, fps=fps, size=size)
 
