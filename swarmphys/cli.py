@@ -1,7 +1,11 @@
-"""Command line: `swarmphys run`, `swarmphys scenarios`. A thin layer over the Python API.
+"""Command line: `swarmphys run`, `swarmphys scenarios`, ... A thin layer over the Python API.
 
 Exit status: 0 coverage complete, 1 ended incomplete, 2 bad input (one message, no traceback),
 3 an internal error (reported in one line; nothing is left half-written).
+
+Each subcommand is a :class:`Subcommand` (its arguments and its handler); a new one lives in its
+own module and is added to :data:`SUBCOMMANDS`. Handlers raise :class:`BadInput` (or
+``ScenarioError``) for bad input; :func:`main` turns it into one line and exit status 2.
 """
 
 from __future__ import annotations
@@ -10,23 +14,39 @@ import argparse
 import os
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import NoReturn
 
 from .scenario import DEFAULT_SCENARIO, ScenarioError, bundled_scenarios, load_scenario
 
-__all__ = ["main"]
+__all__ = ["SUBCOMMANDS", "BadInput", "Subcommand", "main", "writable"]
 
 VIDEO_EXTS = (".mp4", ".gif")
 
 
-class _BadInput(Exception):
-    pass
+class BadInput(Exception):
+    """Bad command-line input: reported as one line, exit status 2."""
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="swarmphys", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
-    run = sub.add_parser("run", help="run coverage on a scenario and write a video and a state file")
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (raised as BadInput), not usage text and exit."""
+
+    def error(self, message: str) -> NoReturn:
+        raise BadInput(f"{self.prog}: {message} (see `{self.prog} --help`)")
+
+
+@dataclass(frozen=True)
+class Subcommand:
+    """One `swarmphys NAME ...` command: its arguments and the handler that returns the exit status."""
+
+    name: str
+    help: str
+    add_arguments: Callable[[argparse.ArgumentParser], None]
+    handler: Callable[[argparse.Namespace], int]
+
+
+def _run_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument(
         "scenario",
         nargs="?",
@@ -44,8 +64,6 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
     run.add_argument("--no-video", action="store_true", help="write no video (and no PNG)")
     run.add_argument("--quiet", action="store_true", help="no progress bar or summary")
-    sub.add_parser("scenarios", help="list the bundled scenarios")
-    return p
 
 
 def _progress(quiet: bool) -> tuple[Callable[[int, int], None] | None, Callable[[], None]]:
@@ -62,15 +80,15 @@ def _progress(quiet: bool) -> tuple[Callable[[int, int], None] | None, Callable[
     return update, bar.close
 
 
-def _writable(option: str, path: Path) -> None:
+def writable(option: str, path: Path) -> None:
     """Refuse an output path before the run rather than after it."""
     parent = path.resolve().parent
     if path.is_dir():
-        raise _BadInput(f"{option}: {path}: is a folder, not a file")
+        raise BadInput(f"{option}: {path}: is a folder, not a file")
     if not parent.is_dir():
-        raise _BadInput(f"{option}: {path}: folder {parent} does not exist")
+        raise BadInput(f"{option}: {path}: folder {parent} does not exist")
     if not os.access(parent, os.W_OK):
-        raise _BadInput(f"{option}: {path}: folder {parent} is not writable")
+        raise BadInput(f"{option}: {path}: folder {parent} is not writable")
 
 
 def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
@@ -78,8 +96,8 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
         return None
     out = Path(path) if path else Path(f"{name}.mp4")
     if out.suffix.lower() not in VIDEO_EXTS:
-        raise _BadInput(f"--out: {out}: unsupported video extension {out.suffix!r} (use .mp4 or .gif)")
-    _writable("--out", out)
+        raise BadInput(f"--out: {out}: unsupported video extension {out.suffix!r} (use .mp4 or .gif)")
+    writable("--out", out)
     return out
 
 
@@ -87,7 +105,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
     from .api import run
 
     if a.every < 1 or a.fps <= 0:
-        raise _BadInput("--every must be >= 1 and --fps > 0")
+        raise BadInput("--every must be >= 1 and --fps > 0")
     scn = load_scenario(
         a.scenario,
         seed=a.seed,
@@ -98,7 +116,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
     )
     out = _check_out(a.out, scn.name, a.no_video)
     if a.state:
-        _writable("--state", Path(a.state))
+        writable("--state", Path(a.state))
     update, close_bar = _progress(a.quiet)
     try:
         result = run(scn, video=out, state=a.state, every=a.every, fps=a.fps, progress=update)
@@ -128,11 +146,31 @@ def _cmd_scenarios(a: argparse.Namespace) -> int:
     return 0
 
 
+SUBCOMMANDS: tuple[Subcommand, ...] = (
+    Subcommand(
+        "run", "run coverage on a scenario and write a video and a state file", _run_arguments, _cmd_run
+    ),
+    Subcommand("scenarios", "list the bundled scenarios", lambda p: None, _cmd_scenarios),
+)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="swarmphys", description="Bearing-only robot-swarm coverage on a pymunk physics world.")
+    sub = p.add_subparsers(dest="command", required=True)
+    for cmd in SUBCOMMANDS:
+        cmd.add_arguments(sub.add_parser(cmd.name, help=cmd.help, description=cmd.help))
+    return p
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    """The `swarmphys` command: returns the exit status (never raises SystemExit)."""
+    handlers = {cmd.name: cmd.handler for cmd in SUBCOMMANDS}
     try:
-        return {"run": _cmd_run, "scenarios": _cmd_scenarios}[args.command](args)
-    except (ScenarioError, _BadInput) as e:
+        args = _parser().parse_args(argv)
+        return handlers[args.command](args)
+    except SystemExit as e:  # --help and --version print and exit 0
+        return e.code if isinstance(e.code, int) else 0
+    except (ScenarioError, BadInput) as e:
         print(f"swarmphys: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

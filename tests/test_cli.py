@@ -53,8 +53,8 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
         (["--state", "."], "is a folder"),
     ],
 )
-def test_bad_options_exit_2(tmp_path: Path, capsys, args, needle) -> None:
-    os.chdir(tmp_path)
+def test_bad_options_exit_2(tmp_path: Path, capsys, monkeypatch, args, needle) -> None:
+    monkeypatch.chdir(tmp_path)
     assert main(["run", "--quiet", *args]) == 2
     assert needle in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
@@ -113,3 +113,23 @@ def test_same_seed_same_state_across_processes(tmp_path: Path) -> None:
         states.append(json.loads(out.read_text()))
     assert states[0]["robots"] == states[1]["robots"]
     assert states[0]["metrics"]["physics_steps"] == states[1]["metrics"]["physics_steps"]
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["run", "--bogus"], "unrecognized arguments: --bogus"),
+        (["run", "--radius", "x"], "invalid float value: 'x'"),
+        (["run", "--rules", "mine"], "invalid choice: 'mine'"),
+        ([], "required: command"),
+    ],
+)
+def test_bad_cli_options_are_one_line_and_exit_2(capsys, argv, needle) -> None:
+    assert main(argv) == 2  # returned, not raised as SystemExit
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1 and "usage:" not in err
+
+
+def test_help_returns_0(capsys) -> None:
+    assert main(["run", "--help"]) == 0
+    assert "--visibility" in capsys.readouterr().out
