@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from .scenario import DEFAULT_SCENARIO, ScenarioError, bundled_scenarios, load_scenario
+from .summary import summary_line
 
 __all__ = ["SUBCOMMANDS", "BadInput", "Subcommand", "main", "writable"]
 
@@ -123,15 +124,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
     finally:
         close_bar()
     if not a.quiet:
-        m = result.metrics
-        verdict = "complete" if m["complete"] else f"INCOMPLETE ({m['incomplete_reason']})"
-        print(
-            f"{scn.name}: {verdict}; robots {m['robots']} (area bound {m['bound_area']}, "
-            f"ratio {m['ratio']:.3f}); coverage {m['coverage_fraction']:.4f}; "
-            f"{m['steps']} cycles, {m['physics_steps']} physics steps, {m['wall_time_s']:.2f} s"
-            + (f"; video {out}" if out else ""),
-            file=sys.stderr,
-        )
+        print(summary_line(scn.name, result.metrics, str(out) if out else None), file=sys.stderr)
     return 0 if result.complete else 1
 
 
