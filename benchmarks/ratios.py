@@ -1,7 +1,7 @@
 """Robots at the end / area bound for every shipped scenario (and the unseen test floors),
 under both rule sets. Prints a Markdown table.
 
-    .venv/bin/python benchmarks/ratios.py [--floors] [--jobs 2] [names...]
+    .venv/bin/python benchmarks/ratios.py [--floors] [--jobs 2] [--rules both|swarmphys|thesis] [names...]
 """
 
 from __future__ import annotations
@@ -29,11 +29,13 @@ def main() -> None:
     ap.add_argument("names", nargs="*")
     ap.add_argument("--floors", action="store_true", help="also the unseen floors of tests/floors")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--rules", choices=("both", "swarmphys", "thesis"), default="both")
     a = ap.parse_args()
     sources = a.names or list(bundled_scenarios())
     if a.floors:
         sources += [str(p) for p in sorted(FLOORS.glob("*.toml"))]
-    jobs = [(s, r) for s in sources for r in ("swarmphys", "thesis")]
+    rules = ("swarmphys", "thesis") if a.rules == "both" else (a.rules,)
+    jobs = [(s, r) for s in sources for r in rules]
     print(
         "| scenario | rules | complete | robots | area bound | ratio | coverage | cycles "
         "| physics steps | wall s |"

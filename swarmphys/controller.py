@@ -16,7 +16,14 @@ from .algorithms.placement import ApexDrive, BisectorDrive, Drive, RayDrive, Ray
 from .bodies.disc import DiscRobot
 from .world import World
 
-__all__ = ["Controller", "DriveResult"]
+__all__ = ["CONVEX_TURN", "GIVE_UP", "Controller", "DriveResult"]
+
+# A wall follower has gone round an obstacle (a pillar's corner, the mouth of a side corridor or
+# a door) once the wall it follows has turned away from it by this much.
+CONVEX_TURN = math.pi / 3
+# ... and one that has got this much (times r_v) farther from its goal than where it stalled
+# gives up: the wall leads away.
+GIVE_UP = 0.3
 
 Point = tuple[float, float]
 StepHook = Callable[[], None]
@@ -27,6 +34,10 @@ class DriveResult:
     status: str  # arrived | wall | robot | sight | stuck (see Controller.test_drive)
     travelled: float  # straight-line displacement from the start (odometry)
     wall_sensors: tuple[int, ...]  # indices of touch sensors that hit a wall
+    touched: bool = False  # a wall deflected or held the robot on the way (wall_drive)
+    stalled: bool = False  # a wall held it short of its goal: it stopped progressing against it
+    rounded: bool = False  # after stalling it followed the wall and got closer to the goal (Bug2)
+    path: tuple[Point, ...] = ()  # where it went (wall_drive): start, a point every R, the end
 
 
 def _unit(a: Point, b: Point) -> tuple[float, float, float]:
@@ -63,6 +74,7 @@ class Controller:
         self.reach = margin * visibility
         self.hook = hook or (lambda: None)
         self.tolerance = 0.02 * robot.radius
+        self.give_up = GIVE_UP * visibility
 
     # -- goals ------------------------------------------------------------------------------
     def goal(self, drive: Drive, where: Mapping[int, Point], heading: Mapping[int, float]) -> Point:
@@ -168,6 +180,133 @@ class Controller:
         resting = tuple(t.sensor for t in w.touching_walls(rid))
         walls = tuple(sorted(set(walls) | set(resting)))
         return DriveResult(status, math.dist(start, w.position(rid)), walls)
+
+    def wall_drive(
+        self,
+        rid: int,
+        target: Point,
+        keep: list[Point],
+        release: Point | None = None,
+        hand: int = 0,
+        max_steps: int | None = None,
+    ) -> DriveResult:
+        """Drive one robot toward target, sliding along the walls it touches; stop at a robot
+        contact, on arrival, when its last link to the `keep` points is about to break, or when
+        it stops progressing.
+
+        A wall that holds it short of its goal (it stalls) ends the drive when hand is 0;
+        otherwise the robot follows that wall, a bug algorithm (after Bug2, Lumelsky and
+        Stepanov 1987): once the wall has turned away by CONVEX_TURN (it `rounded` a corner of
+        the obstacle) and the robot is closer to its goal than where it stalled, it heads for the
+        goal again; it gives up when the wall leads it GIVE_UP r_v farther away, or when it is
+        wedged. hand +1 follows on in the direction the wall deflected it (counter-clockwise
+        round the obstacle when it hit head-on), -1 the other way. A real robot does this with
+        its ring of touch sensors and odometry; no map is involved. The path is recorded so
+        that a rejected drive can be retraced (`retrace`).
+        """
+        w = self.world
+        R = self.robot.radius
+        start = w.position(rid)
+        w.set_driven(rid, True)
+        w.drain_touches()
+        limit = max_steps or self._step_budget(start, target) * (3 if hand else 1)
+        speed = self.robot.max_speed(w.dt)
+        status = "stuck"
+        touched = stalled = rounded = following = False
+        best, since, stall_d, turned = math.inf, 0, math.inf, 0.0
+        normal: tuple[float, float] | None = None
+        first: Point | None = None  # where it first touched a wall
+        path = [start]
+        for _ in range(limit):
+            p = w.position(rid)
+            if touched and math.dist(p, path[-1]) > R:
+                path.append(p)  # a way point to retrace
+            dist = math.dist(p, target)
+            if dist <= self.tolerance:
+                status = "arrived"
+                break
+            v = self.robot.velocity_toward(p, target, w.dt)
+            if following and dist < stall_d - R and turned >= CONVEX_TURN:
+                following, rounded, best, since = False, True, dist, 0  # leave the wall (Bug2)
+            if following:
+                n = w.wall_normal(rid, margin=0.5) or normal
+                assert n is not None and normal is not None
+                turned += hand * math.atan2(
+                    normal[0] * n[1] - normal[1] * n[0], normal[0] * n[0] + normal[1] * n[1]
+                )
+                normal = n
+                t = (-normal[1] * hand, normal[0] * hand)  # along the wall
+                v = (speed * (t[0] - 0.5 * normal[0]), speed * (t[1] - 0.5 * normal[1]))
+                scale = speed / math.hypot(*v)
+                v = (v[0] * scale, v[1] * scale)
+            w.set_velocity(rid, *v)
+            cut = w.velocity(rid)  # what the walls and bodies it touches let it do this step
+            nxt = (p[0] + cut[0] * w.dt, p[1] + cut[1] * w.dt)
+            if keep and not any(
+                w.line_of_sight(nxt, q) and math.dist(nxt, q) < self.visibility for q in keep
+            ):
+                status = "sight"  # the last link is about to break
+                break
+            press = w.pressed(rid)
+            blocked = math.hypot(*cut) < 0.05 * math.hypot(*v)
+            if press is not None and press.kind == "robot" and blocked:
+                status = "robot"  # pushing against a robot it already touches
+                break
+            if press is not None:
+                touched, first = True, first or p
+            if release is not None and math.dist(p, release) > 2.2 * R:
+                w.set_passes_bases(rid, False)
+                release = None
+            w.step()
+            self.hook()
+            hits = [t for t in w.drain_touches() if t.robot == rid]
+            if any(h.kind == "robot" for h in hits):
+                status = "arrived" if math.dist(w.position(rid), target) <= 0.25 * R else "robot"
+                break
+            if hits:
+                touched, first = True, first or w.position(rid)
+            moved = math.dist(w.position(rid), p)
+            if following:
+                since = since + 1 if moved < 0.02 * R else 0
+                if since > 15 or dist > stall_d + self.give_up:
+                    break  # wedged, or the wall leads away from the goal
+                continue
+            if dist < best - 0.05 * R:
+                best, since = dist, 0
+            else:
+                since += 1
+            if since > 15 or (blocked and press is not None):
+                stalled = touched
+                if hand == 0 or not touched:
+                    break
+                following, stall_d, since, turned = True, dist, 0, 0.0
+                n = w.wall_normal(rid, margin=0.5)
+                if n is None:
+                    break
+                normal = n
+                here = w.position(rid)
+                slid = (here[0] - first[0], here[1] - first[1]) if first else (0.0, 0.0)
+                if -n[1] * slid[0] + n[0] * slid[1] < 0.0:  # it slid clockwise round the obstacle
+                    hand = -hand
+        w.set_driven(rid, False)
+        path.append(w.position(rid))
+        walls = tuple(sorted({t.sensor for t in w.touching_walls(rid)}))
+        return DriveResult(
+            status, math.dist(start, w.position(rid)), walls, touched, stalled, rounded, tuple(path)
+        )
+
+    def retrace(self, rid: int, path: tuple[Point, ...]) -> bool:
+        """Drive back to a recorded path's first point: straight if nothing is in the way, else
+        along the path (odometry); True if it got there."""
+        if self.move_all({rid: path[0]})[rid]:
+            return True
+        for wp in reversed(path[:-1]):
+            if (
+                not self.move_all({rid: wp})[rid]
+                and math.dist(self.world.position(rid), wp) > self.robot.radius
+            ):
+                return False
+        return True
 
     def move_all(
         self, targets: Mapping[int, Point], release: Mapping[int, Point] | None = None

@@ -158,21 +158,27 @@ class Simulation:
         keep = [where[k] for k in exp.keep]
         self.moving = {driver}
         t0 = time.perf_counter()
-        res = self.controller.test_drive(
-            driver, goal, keep, release=self.bases.get(driver_slot), keep_all=self.planner.rules == "thesis"
-        )
+        release = self.bases.get(driver_slot)
+        if exp.follow:  # a second chance: slide along and follow the walls it meets
+            res = self.controller.wall_drive(driver, goal, keep, release=release, hand=exp.follow)
+        else:
+            res = self.controller.test_drive(
+                driver, goal, keep, release=release, keep_all=self.planner.rules == "thesis"
+            )
         # 7.4 asks whether there is "enough space for a new robot" after an impact; the thesis
         # decides it with its metric impact model, we with the body having moved two diameters.
         outcome = Outcome(
             res.status,
             res.travelled >= 4.0 * self.scn.robot.radius,
             tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors),
+            res.stalled,
+            self._others(driver, exp.keep) if exp.follow else 0,
         )
-        accepted = self.planner.accepts(outcome)
+        accepted = self.planner.accepts(outcome, exp.item)
         if not accepted:
             self.planner.reject(exp.item, outcome)
             self.rejected += 1
-            self._go_back(driver, driver_slot, from_base)
+            self._go_back(driver, driver_slot, from_base, res.path)
             self.timers.physics += time.perf_counter() - t0
             self.moving = set()
             return False
@@ -195,11 +201,18 @@ class Simulation:
             self.planner.record_walls(new_slot, outcome.wall_touches)
         return True
 
-    def _go_back(self, driver: int, slot: int, from_base: bool) -> None:
+    def _others(self, rid: int, keep: tuple[int, ...]) -> int:
+        """Robots rid sees besides those standing in the `keep` slots (its camera, at the end of a drive)."""
+        mine = {self.robot_at[k] for k in keep}
+        return sum(1 for o in self.camera.neighbours(rid) if o not in mine and o in self.slot_of)
+
+    def _go_back(self, driver: int, slot: int, from_base: bool, path: tuple = ()) -> None:
         if from_base:  # it goes back into its base station (the base robot stands there)
             self.world.remove_robot(driver)
             self.deployed -= 1
             return
+        if len(path) > 2:  # it went along walls: back the way it came
+            self.controller.retrace(driver, path)
         if not self.controller.move_all({driver: self.slot_pos[slot]})[driver]:
             self._assign(slot, driver)  # blocked on the way back: the slot is where it stopped
             self._observe([slot])

@@ -84,6 +84,7 @@ class World:
             seg.wall_index = k
             self._wall_shapes.append(seg)
         space.add(*self._wall_shapes)
+        self._ends = [(s.a.x, s.a.y, s.b.x, s.b.y) for s in self._wall_shapes]
         self._bodies: dict[int, pymunk.Body] = {}
         self._touches: list[TouchEvent] = []
         self._pressed: dict[int, TouchEvent] = {}
@@ -146,24 +147,26 @@ class World:
     def _press(self, rid: int, body: pymunk.Body, other: pymunk.Shape, n: tuple[float, float]) -> None:
         self._pressed[rid] = self._event(rid, body, -n[0], -n[1], other)  # n points away from it
 
-    @staticmethod
-    def _away(other: pymunk.Shape, p: pymunk.Vec2d) -> tuple[float, float]:
+    def _away(self, other: pymunk.Shape, p: pymunk.Vec2d) -> tuple[float, float]:
         """Unit vector from the nearest point of `other` (a wall segment or a robot) toward p.
 
         Computed from the geometry rather than taken from the query, whose normal is not the
         surface normal when the swept circle starts in contact: sliding along a wall must keep
-        the distance to it exactly.
+        the distance to it exactly. (Segment ends are cached as floats: pymunk's accessors are
+        slow; the arithmetic is Vec2d's, term for term.)
         """
         if isinstance(other, pymunk.Segment):
-            a, b = other.a, other.b
-            ab = b - a
-            t = max(0.0, min(1.0, (p - a).dot(ab) / ab.length_squared)) if ab.length_squared else 0.0
-            q = a + ab * t
+            ax, ay, bx, by = self._ends[other.wall_index]
+            abx, aby = bx - ax, by - ay
+            l2 = abx**2 + aby**2
+            t = max(0.0, min(1.0, float((p.x - ax) * abx + (p.y - ay) * aby) / l2)) if l2 else 0.0
+            qx, qy = ax + abx * t, ay + aby * t
         else:
             q = _body(other).position
-        d = p - q
-        length = d.length
-        return (d.x / length, d.y / length) if length > 0 else (0.0, 0.0)
+            qx, qy = q.x, q.y
+        dx, dy = p.x - qx, p.y - qy
+        length = math.sqrt(dx**2 + dy**2)
+        return (dx / length, dy / length) if length > 0 else (0.0, 0.0)
 
     def _slide(
         self, rid: int, body: pymunk.Body, touching: list, vx: float, vy: float
@@ -280,6 +283,18 @@ class World:
             if (c.x - px) ** 2 + (c.y - py) ** 2 < d2:
                 out.append(h.shape.robot_id)
         return out
+
+    def wall_normal(self, rid: int, margin: float = 0.05) -> tuple[float, float] | None:
+        """Unit vector away from the walls rid touches (within margin * R of contact), the sum of
+        the normals at each touched segment's nearest point; None when it touches none (what a
+        ring of touch sensors tells a robot following a wall, 7.2.3)."""
+        p = self._bodies[rid].position
+        nx = ny = 0.0
+        for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY):
+            n = self._away(h.shape, p)
+            nx, ny = nx + n[0], ny + n[1]
+        length = math.hypot(nx, ny)
+        return (nx / length, ny / length) if length > 1e-12 else None
 
     def touching_walls(self, rid: int, margin: float = 0.05) -> list[TouchEvent]:
         """Touch sensors of rid resting on a wall (within margin * R of contact)."""

@@ -71,6 +71,7 @@ class Expansion:
     path: tuple[int, ...]  # slots from a base station to the driver's slot
     drive: Drive
     keep: tuple[int, ...]  # slots whose links must hold during the drive
+    follow: int = 0  # swarmphys: follow a wall that holds the drive short (+1 on the left, -1 right)
 
 
 @dataclass(frozen=True)
@@ -80,6 +81,8 @@ class Outcome:
     status: str  # "arrived", "wall", "robot", "sight" (a link was about to break) or "stuck"
     room: bool  # the body left its start by at least two diameters (room for a new robot, 7.4)
     wall_touches: tuple[float, ...] = ()  # touch-sensor bearings (driver frame) that hit a wall
+    stalled: bool = False  # (a second chance) a wall held the drive short of its goal
+    others: int = 0  # (a second chance) robots it sees at the end besides those in the `keep` slots
 
 
 class CoveragePlanner:
@@ -105,6 +108,8 @@ class CoveragePlanner:
         self._queued: set[Item] = set()
         self._gap_dirty: set[int] = set()
         self._alt: dict[EdgeItem, int] = {}  # fence sides retried from their other end
+        self._hand: dict[Item, int] = {}  # items on their second chance -> wall-following hand
+        self._later: list[tuple[float, int, Item]] = []  # second chances, nearest a base first
         self._stranded: dict[int, set[Item]] = {}  # driver slot cut off from every base -> items
         self._seq = itertools.count()
         self._ids = itertools.count(1)
@@ -239,7 +244,7 @@ class CoveragePlanner:
         self._uncovered[(a, c)] = unc
         for side in unc:
             item = EdgeItem(a, c, side)
-            if item in self.closed or item in self._queued:
+            if item in self.closed or item in self._queued or item in self._hand:
                 continue
             if self._is_obstacle(a, c, side):
                 self.closed.add(item)
@@ -279,7 +284,7 @@ class CoveragePlanner:
     def _requeue_stranded(self) -> None:
         for d in [d for d in self._stranded if d in self.hop]:
             for item in sorted(self._stranded.pop(d), key=repr):
-                if item not in self.closed and item not in self._queued:
+                if item not in self.closed and item not in self._queued and item not in self._hand:
                     self._push(item, kind=1 if isinstance(item, GapItem) else 0)
 
     def stranded(self) -> int:
@@ -297,7 +302,8 @@ class CoveragePlanner:
         for a, c, side in sorted(fs.fence | fs.obstacle):
             self._uncovered[(a, c)] = (*self._uncovered.get((a, c), ()), side)
         for a, c, side in sorted(fs.fence):
-            self._push(EdgeItem(a, c, side))
+            if EdgeItem(a, c, side) not in self._hand:  # waiting for its second chance
+                self._push(EdgeItem(a, c, side))
         self.closed.update(EdgeItem(*o) for o in fs.obstacle)
         self._gap_dirty = set(self.b)
 
@@ -334,7 +340,7 @@ class CoveragePlanner:
         for node in sorted(self._gap_dirty):
             if node in self.b:
                 for item in self._gap_items(node):
-                    if item not in self.closed and item not in self._queued:
+                    if item not in self.closed and item not in self._queued and item not in self._hand:
                         self._push(item, kind=1)
         self._gap_dirty.clear()
 
@@ -376,7 +382,7 @@ class CoveragePlanner:
                 return self._expansion(item, d)
             if attempt == 0:
                 self._refill_gaps()
-        return None
+        return self._second_chance()
 
     def _expansion(self, item: Item, driver: int) -> Expansion:
         b = self.b
@@ -387,39 +393,74 @@ class CoveragePlanner:
             rule = edge_drive_swarmphys if self.rules == "swarmphys" else edge_drive_thesis
             drive = rule(b, item.a, item.b, item.side)
             keep = (drive.i, drive.j, drive.k) if isinstance(drive, BisectorDrive) else (item.a, item.b)
-        return Expansion(item, self.path_to(driver), drive, keep)
+        return Expansion(item, self.path_to(driver), drive, keep, self._follow_hand(item))
 
-    def accepts(self, outcome: Outcome) -> bool:
-        """Does the drive's end become a new slot? (swarmphys: only a drive that was not stopped
-        by a wall or a robot; thesis: wherever the body stopped, if there is room, 7.4)."""
+    def _follow_hand(self, item: Item) -> int:
+        """0 for an item's first drives (stopped at the first wall contact, as the rules always
+        were); on its second chance +1 (follow the wall on as it deflected the robot), then -1."""
+        return self._hand.get(item, 0)
+
+    def accepts(self, outcome: Outcome, item: Item | None = None) -> bool:
+        """Does the drive's end become a new slot? (thesis: wherever the body stopped, if there is
+        room, 7.4; swarmphys: only a drive that neither a wall nor a robot stopped, or a second
+        chance that ends where no robot but its own links sees it: the frontier of coverage)."""
         if not outcome.room:
             return False
         if self.rules == "thesis":
             return True
-        return outcome.status in ("arrived", "sight")
+        if item is None or item not in self._hand:
+            return outcome.status in ("arrived", "sight")
+        # A second chance followed the wall. It ends at its goal (it went round the obstacle) or
+        # where its last link is about to break while it could still move on (the wall goes on
+        # beyond the reach of the links). If no other robot sees it there, nobody else covers the
+        # place either (sight and coverage share r_v and walls), so free space lies uncovered
+        # just beyond it: a robot is needed. Seen by another robot, the place is covered: no
+        # robot, so open rooms keep having no rows of wall robots.
+        return outcome.status in ("arrived", "sight") and outcome.others == 0
 
     def close(self, item: Item) -> None:
         """A tried item stays closed for good (the termination guarantee)."""
         self.closed.add(item)
 
     def reject(self, item: Item, outcome: Outcome) -> None:
-        """A drive that did not become a slot closes its item, except that a fence side whose
-        first driver had no room at all is tried once more from its other end: a wall end right
-        beside one robot need not block the other (so each side costs at most two drives).
-        The retry is a swarmphys rule; the thesis rules close the side at once."""
-        if (
-            self.rules == "swarmphys"
-            and isinstance(item, EdgeItem)
-            and not outcome.room
-            and item not in self._alt
-        ):
+        """A drive that did not become a slot closes its item, except that (swarmphys) a fence side
+        whose first driver had no room at all is tried once more from its other end (a wall end
+        right beside one robot need not block the other), and an item whose drive a wall
+        stopped gets a second chance once nothing else is open: a drive that follows the wall
+        one way, then, if the wall held it again, the other way (`_second_chance`). So an item
+        costs at most four drives. The thesis rules close the item at once."""
+        if self.rules == "thesis":
+            self.closed.add(item)
+            return
+        hand = self._hand.get(item, 0)
+        if hand == 0 and isinstance(item, EdgeItem) and not outcome.room and item not in self._alt:
             first = self._driver(item)
             other = item.b if first == item.a else item.a
             if other in self.hop:
                 self._alt[item] = other
                 self._push(item)
                 return
+        if (hand == 0 and outcome.status == "wall") or (hand == 1 and outcome.stalled):
+            self._hand[item] = -1 if hand else 1
+            self._push_later(item)
+            return
         self.closed.add(item)
+
+    # -- second chances: items a wall stopped, retried following the wall -------------------
+    def _push_later(self, item: Item) -> None:
+        d = self._driver(item)
+        heapq.heappush(self._later, (self.hop.get(d, math.inf), next(self._seq), item))
+
+    def _second_chance(self) -> Expansion | None:
+        """The nearest item waiting for its second chance that is still open, if any."""
+        while self._later:
+            _, _, item = heapq.heappop(self._later)
+            d = self._driver(item)
+            if not self._still_open(item) or d not in self.hop:
+                self.closed.add(item)  # covered meanwhile, or cut off: its first drives were its chance
+                continue
+            return self._expansion(item, d)
+        return None
 
     # -- what the renderer shows ------------------------------------------------------------
     def edge_kinds(self) -> dict[tuple[int, int], int]:
@@ -449,4 +490,4 @@ class CoveragePlanner:
         return out
 
     def open_items(self) -> int:
-        return len(self._queued)
+        return len(self._queued) + len(self._later)
