@@ -1,7 +1,10 @@
 """Robots at the end / area bound for every shipped scenario (and the unseen test floors),
 under both rule sets. Prints a Markdown table.
 
-    .venv/bin/python benchmarks/ratios.py [--floors] [--jobs 2] [names...]
+    .venv/bin/python benchmarks/ratios.py [--floors] [--real-maps] [--jobs 2] [names...]
+
+The bundled real-building maps are left out unless --real-maps is given (benchmarks/real_maps.py
+measures them, with cycle limits).
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from swarmphys import load_scenario, run_coverage
 from swarmphys.scenario import bundled_scenarios
 
 FLOORS = Path(__file__).resolve().parent.parent / "tests" / "floors"
+REAL_MAPS = ("gdc-3ne", "aws-hospital", "ipa-apartment", "aws-bookstore")  # see scenarios/README.md
 
 
 def one(job: tuple[str, str]) -> tuple[str, str, dict]:
@@ -28,9 +32,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("names", nargs="*")
     ap.add_argument("--floors", action="store_true", help="also the unseen floors of tests/floors")
+    ap.add_argument("--real-maps", action="store_true", help="also the bundled real-building maps")
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
-    sources = a.names or list(bundled_scenarios())
+    sources = a.names or [n for n in bundled_scenarios() if a.real_maps or n not in REAL_MAPS]
     if a.floors:
         sources += [str(p) for p in sorted(FLOORS.glob("*.toml"))]
     jobs = [(s, r) for s in sources for r in ("swarmphys", "thesis")]

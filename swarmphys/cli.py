@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
+from . import cmd_import_map
 from .scenario import DEFAULT_SCENARIO, ScenarioError, bundled_scenarios, load_scenario
 from .summary import summary_line
 
@@ -52,7 +53,7 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
         "scenario",
         nargs="?",
         default=DEFAULT_SCENARIO,
-        help=f"a scenario .toml file or a bundled name (default: {DEFAULT_SCENARIO})",
+        help=f"a scenario .toml file, a bundled name or a ROS map .yaml (default: {DEFAULT_SCENARIO})",
     )
     run.add_argument("--out", help="video file, .mp4 or .gif (default: <scenario name>.mp4)")
     run.add_argument("--state", help="write the state file (JSON) here")
@@ -65,6 +66,7 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
     run.add_argument("--no-video", action="store_true", help="write no video (and no PNG)")
     run.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    cmd_import_map.add_map_options(run)
 
 
 def _progress(quiet: bool) -> tuple[Callable[[int, int], None] | None, Callable[[], None]]:
@@ -104,17 +106,21 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
 
 def _cmd_run(a: argparse.Namespace) -> int:
     from .api import run
+    from .maps import is_map_file, load_map
 
     if a.every < 1 or a.fps <= 0:
         raise BadInput("--every must be >= 1 and --fps > 0")
-    scn = load_scenario(
-        a.scenario,
-        seed=a.seed,
-        radius=a.radius,
-        visibility=a.visibility,
-        max_robots=a.max_robots,
-        rules=a.rules,
-    )
+    overrides = {"seed": a.seed, "max_robots": a.max_robots, "rules": a.rules}
+    if is_map_file(a.scenario):
+        scn = load_map(a.scenario, **cmd_import_map.map_options(a), **overrides)
+    else:
+        given = [
+            f for f in ("base", "free_thresh", "occupied_thresh", "resolution") if getattr(a, f) is not None
+        ]
+        if given:
+            flag = "--" + given[0].replace("_", "-")
+            raise BadInput(f"{flag} applies only to a map file (.yaml), not to {a.scenario}")
+        scn = load_scenario(a.scenario, radius=a.radius, visibility=a.visibility, **overrides)
     out = _check_out(a.out, scn.name, a.no_video)
     if a.state:
         writable("--state", Path(a.state))
@@ -144,6 +150,7 @@ SUBCOMMANDS: tuple[Subcommand, ...] = (
         "run", "run coverage on a scenario and write a video and a state file", _run_arguments, _cmd_run
     ),
     Subcommand("scenarios", "list the bundled scenarios", lambda p: None, _cmd_scenarios),
+    Subcommand("import-map", "write a ROS map (YAML + image) as a scenario file", *cmd_import_map.COMMAND),
 )
 
 

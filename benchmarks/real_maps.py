@@ -1,0 +1,90 @@
+"""Coverage of the real ROS maps of ../shared/real-maps (issue 8): every map imported with the R
+and r_v chosen for it (each needs roughly 50-1500 robots; corridors are wider than 3 robot
+diameters), run under both rule sets. Prints a Markdown table; progress goes to stderr.
+
+    nice -n 10 .venv/bin/python benchmarks/real_maps.py [--maps DIR] [--jobs 1] [--max-robots 3000]
+                                                        [--max-cycles 20000] [names...]
+
+A run is capped at max_robots robots and max_cycles deployment cycles, so a bad case ends (as
+incomplete, with its reason) instead of running for hours.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+from swarmphys import import_map, run_coverage
+
+MAPS_DIR = Path(__file__).resolve().parent.parent.parent.parent / "shared" / "real-maps"
+
+# folder -> import options. R = 0.1 m everywhere (the narrowest corridors, 1.3 m, are 6.5
+# diameters); r_v sized to the floor so the area bound lies between about 80 and 360 robots.
+# aws-hospital: its free_thresh 0.25 reads map_saver's unknown grey (205) as free, margin
+# included; 0.196 reads it as unknown. intel-lab: at the published 0.1 m per pixel (the scale
+# is doubtful, see the maps' README).
+CHOICES: dict[str, dict[str, Any]] = {
+    "aws-bookstore": {"radius": 0.1, "visibility": 1.5},
+    "aws-hospital": {"radius": 0.1, "visibility": 2.5, "free_thresh": 0.196},
+    "aws-small-warehouse": {"radius": 0.1, "visibility": 1.5},
+    "gdc-3ne": {"radius": 0.1, "visibility": 2.5},
+    "gdc-3ne-sim": {"radius": 0.1, "visibility": 2.5},
+    "intel-lab": {"radius": 0.1, "visibility": 2.5},
+    "ipa-apartment": {"radius": 0.1, "visibility": 2.0},
+    "ipa-office": {"radius": 0.1, "visibility": 2.0},
+}
+
+
+def find_yaml(folder: Path) -> Path:
+    found = sorted(folder.glob("*.yaml"))
+    if len(found) != 1:
+        raise SystemExit(f"{folder}: expected one .yaml, found {len(found)}")
+    return found[0]
+
+
+def one(job: tuple[Path, str, int, int]) -> dict[str, Any]:
+    yaml_path, rules, max_robots, max_cycles = job
+    name = yaml_path.parent.name
+    t0 = time.perf_counter()
+    made = import_map(yaml_path, name=name, **CHOICES.get(name, {}))
+    t_import = time.perf_counter() - t0
+    scn = made.scenario.with_overrides(rules=rules, max_robots=max_robots)
+    m = run_coverage(scn, max_cycles=max_cycles).metrics
+    print(f"{name} {rules}: {m['robots']} robots, coverage {m['coverage_fraction']:.4f}", file=sys.stderr)
+    return {"name": name, "rules": rules, "scn": scn, "m": m, "import_s": t_import, "report": made.report}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("names", nargs="*", help="map folders to run (default: all)")
+    ap.add_argument("--maps", type=Path, default=MAPS_DIR, help=f"folder of map folders (default {MAPS_DIR})")
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--max-robots", type=int, default=3000)
+    ap.add_argument("--max-cycles", type=int, default=20000)
+    ap.add_argument("--rules", default="swarmphys,thesis")
+    a = ap.parse_args()
+    folders = [a.maps / n for n in a.names] if a.names else sorted(p for p in a.maps.iterdir() if p.is_dir())
+    jobs = [(find_yaml(f), r, a.max_robots, a.max_cycles) for f in folders for r in a.rules.split(",")]
+    print(
+        "| map | R | r_v | rules | robots | area bound | ratio | coverage | complete | cycles "
+        "| wall s | vertices | why incomplete |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    with ProcessPoolExecutor(a.jobs) as ex:
+        for row in ex.map(one, jobs):
+            m, scn = row["m"], row["scn"]
+            print(
+                f"| {row['name']} | {scn.robot.radius:g} | {scn.robot.visibility:g} | {row['rules']} | "
+                f"{m['robots']} | {m['bound_area']} | {m['ratio']:.3f} | {m['coverage_fraction']:.4f} | "
+                f"{'yes' if m['complete'] else 'NO'} | {m['steps']} | {m['wall_time_s']:.1f} | "
+                f"{row['report'].vertices} | {m['incomplete_reason']} |",
+                flush=True,
+            )
+
+
+if __name__ == "__main__":
+    main()
