@@ -323,10 +323,11 @@ def _rings(region: np.ndarray) -> list[np.ndarray]:
 
 
 def _skeleton(region: np.ndarray) -> np.ndarray:
-    """The medial axis of a region of cells."""
+    """The medial axis of a region of cells (ties broken by a fixed seed: the same map, the same
+    polygon)."""
     from skimage.morphology import medial_axis
 
-    return np.asarray(medial_axis(region), dtype=bool)
+    return np.asarray(medial_axis(region, rng=0), dtype=bool)
 
 
 def _necks(skel: np.ndarray, clear: np.ndarray, lo: float, hi: float = math.inf) -> np.ndarray:

@@ -279,3 +279,9 @@ def test_no_free_space_and_bases_in_walls_are_refused(tmp_path: Path, capsys) ->
         assert f"{y}: --base: " in err and needle in err
     assert main(["run", "rect-25x20", "--base=1,1", "--no-video", "--quiet"]) == 2
     assert "applies only to a map file" in capsys.readouterr().err
+
+
+def test_the_same_map_gives_the_same_file(tmp_path: Path) -> None:
+    y = write_map(tmp_path, corridor_image(8, seed=3), resolution=0.05)
+    texts = {scenario_toml(load_map(y, radius=0.1, visibility=1.0)) for _ in range(3)}
+    assert len(texts) == 1
