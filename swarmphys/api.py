@@ -16,7 +16,7 @@ from .scenario import Scenario, load_scenario
 from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
 
-__all__ = ["render_png", "run"]
+__all__ = ["render_png", "render_voronoi_png", "run", "voronoi_png_path"]
 
 
 def run(
@@ -34,7 +34,8 @@ def run(
 ) -> CoverageResult:
     """Run coverage of a scenario (path, bundled name or Scenario) with overrides such as
     seed=, radius=, visibility=, rules=, max_robots=; optionally write a video (.mp4/.gif,
-    with a PNG of the final network beside it), a PNG alone, and the state file."""
+    with a PNG of the final network and `<video name>-voronoi.png` beside it), a PNG alone,
+    and the state file."""
     scn = (
         scenario.with_overrides(**overrides)
         if isinstance(scenario, Scenario)
@@ -60,6 +61,8 @@ def run(
             )
             rec.finish(result.final, hold=int(fps))
         png = png or Path(video).with_suffix(".png")
+        if result.final is not None:
+            render_voronoi_png(scn, result.final, voronoi_png_path(video))
     if png is not None and result.final is not None:
         render_png(scn, result.final, png)
     if state is not None:
@@ -77,3 +80,21 @@ def render_png(
     from .render import render_png as _render_png
 
     return _render_png(scn, snapshot, path, size=size)
+
+
+def voronoi_png_path(video: str | os.PathLike[str]) -> Path:
+    """Where the Voronoi picture of a run goes: `<video name>-voronoi.png` beside the video."""
+    v = Path(video)
+    return v.with_name(f"{v.stem}-voronoi.png")
+
+
+def render_voronoi_png(
+    scn: Scenario, snapshot: Snapshot, path: str | os.PathLike[str], size: tuple[int, int] = (960, 720)
+) -> Path:
+    """A PNG of the Voronoi partition (clipped to free space) of the alive robots of a snapshot."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    from .render.voronoi_png import render_voronoi_png as _render
+    from .voronoi import voronoi_cells
+
+    alive = snapshot.positions[snapshot.alive.astype(bool)]
+    return _render(scn, snapshot, voronoi_cells(scn, alive), path, size=size)

@@ -30,6 +30,7 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 from shapely.geometry import LineString, MultiLineString, Polygon
 
+from .cells import outline, rasterise
 from .metrics import area_bound
 from .scenario import Point, RobotSpec, Scenario, ScenarioError, validate
 
@@ -306,22 +307,6 @@ def _fill_specks(region: np.ndarray, max_cells: float) -> tuple[np.ndarray, int]
     return region | small[walls], int(np.count_nonzero(small))
 
 
-def _shoelace(ring: np.ndarray) -> float:
-    x, y = ring[:, 0], ring[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
-
-
-def _rings(region: np.ndarray) -> list[np.ndarray]:
-    """Closed outlines (row, col) of a 4-connected region on the pixel edges, the outer one first."""
-    from skimage import measure
-
-    contours = measure.find_contours(np.pad(region.astype(float), 1), 0.5, fully_connected="low")
-    rings = [c[:-1] - 1.0 for c in contours if len(c) >= 4]
-    areas = [abs(_shoelace(r)) for r in rings]
-    order = np.argsort(areas)[::-1]
-    return [rings[k] for k in order]
-
-
 def _skeleton(region: np.ndarray) -> np.ndarray:
     """The medial axis of a region of cells (ties broken by a fixed seed: the same map, the same
     polygon)."""
@@ -379,34 +364,6 @@ def _drop_collinear(ring: np.ndarray) -> np.ndarray:
     )
     keep = np.abs(cross) > 1e-9
     return ring[keep] if keep.sum() >= 3 else ring
-
-
-def _rasterise(poly: Polygon, shape: tuple[int, int]) -> np.ndarray:
-    """Cells whose centre lies inside poly (coordinates in (row, col) space): an even-odd scanline
-    fill over all rings at once, exact for cell centres."""
-    rows, cols = shape
-    segs = []
-    for ring in (poly.exterior, *poly.interiors):
-        c = np.asarray(ring.coords)
-        segs.append(np.hstack([c[:-1], c[1:]]))
-    e = np.vstack(segs)
-    r0, c0, r1, c1 = e[:, 0], e[:, 1], e[:, 2], e[:, 3]
-    lo, hi = np.minimum(r0, r1), np.maximum(r0, r1)
-    first = np.clip(np.ceil(lo), 0, rows).astype(np.int64)  # scan rows r with lo <= r < hi
-    last = np.clip(np.ceil(hi), 0, rows).astype(np.int64)
-    count = np.maximum(last - first, 0)
-    edge = np.repeat(np.arange(len(e)), count)
-    row = first[edge] + (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count))
-    t = (row - r0[edge]) / (r1[edge] - r0[edge])
-    x = c0[edge] + t * (c1[edge] - c0[edge])
-    order = np.lexsort((x, row))
-    row, x = row[order], x[order]
-    start = np.clip(np.ceil(x[0::2]), 0, cols).astype(np.int64)  # cells with x_in <= col < x_out
-    stop = np.clip(np.ceil(x[1::2]), 0, cols).astype(np.int64)
-    diff = np.zeros((rows, cols + 1), dtype=np.int32)
-    np.add.at(diff, (row[0::2], start), 1)
-    np.add.at(diff, (row[0::2], stop), -1)
-    return np.cumsum(diff, axis=1)[:, :cols] > 0
 
 
 def _components(reach: np.ndarray, min_cells: float) -> tuple[np.ndarray, set[int]]:
@@ -506,7 +463,7 @@ def _simplified(
         candidate = _simplify(rings, np.split(pinned, offsets[1:-1]), tol / res)
         if not candidate.is_valid:
             return None
-        after = _clearance(_rasterise(candidate, region.shape), res) >= radius
+        after = _clearance(rasterise(candidate, region.shape), res) >= radius
         faults = _passability_faults(before, after, robot_cells)
         if not faults.any():
             return candidate, int(pinned.sum())
@@ -567,7 +524,7 @@ def polygonise(
             )
         base = tuple(round(float(v), 4) for v in m.to_map(np.array([cell]))[0])  # type: ignore[assignment]
     assert base is not None
-    rings = _rings(region)
+    rings = outline(region)
     traced = sum(len(r) for r in rings)
     tol = radius if tolerance is None else tolerance
     poly = Polygon(rings[0], rings[1:])
@@ -580,7 +537,7 @@ def polygonise(
     poly, n_pinned = simple if simple is not None else (poly, traced)  # else the traced outline
     tol = tol if simple is not None else 0.0
     world = _to_map_polygon(m, poly)
-    written = _rasterise(poly, region.shape)
+    written = rasterise(poly, region.shape)
     narrow = _narrowest(_skeleton(written), _clearance(written, res), radius)
     narrow_map = _narrowest(skel, clear, radius)
     report = MapReport(

@@ -38,6 +38,7 @@ __all__ = [
     "rectangle_dims",
     "sample_grid",
     "uncovered_points",
+    "visible",
     "wall_distances",
 ]
 
@@ -181,22 +182,21 @@ def _seen(
     return seen
 
 
-def coverage_report(scn: Scenario, positions: Any, resolution: float | None = None) -> CoverageReport:
-    """Coverage with line of sight (see coverage_fraction), plus the uncovered sample points."""
+def visible(scn: Scenario, samples: np.ndarray, robots: Any) -> np.ndarray:
+    """(s,) bool: the sample point lies within r_v of some robot with no wall strictly between."""
     r_v = scn.robot.visibility
-    free = free_space(scn)
-    samples, cell = sample_grid(free, resolution if resolution else r_v / 25)
-    robots = _as_points(positions)
-    if len(samples) == 0:
-        return CoverageReport(0.0, samples, cell, 0)
-    if len(robots) == 0:
-        return CoverageReport(0.0, samples, cell, len(samples))
+    samples = _as_points(samples)
+    robots = _as_points(robots)
+    seen = np.zeros(len(samples), dtype=bool)
+    if len(samples) == 0 or len(robots) == 0:
+        return seen
     a, b = _walls_array(scn)
     tree = cKDTree(robots)
     # tiles of side >= r_v: a sight line from a sample in a tile stays within r_v + half-diagonal
     # of the tile centre, so only walls that near can block it
-    minx, miny, maxx, maxy = free.bounds
-    tile = max(r_v, math.sqrt((maxx - minx) * (maxy - miny) / _MAX_TILES))
+    minx, miny = samples.min(axis=0)
+    maxx, maxy = samples.max(axis=0)
+    tile = max(r_v, math.sqrt(max((maxx - minx) * (maxy - miny), 1e-12) / _MAX_TILES))
     ix = np.floor((samples[:, 0] - minx) / tile).astype(np.int64)
     iy = np.floor((samples[:, 1] - miny) / tile).astype(np.int64)
     key = ix * (iy.max() + 1) + iy
@@ -207,10 +207,20 @@ def coverage_report(scn: Scenario, positions: Any, resolution: float | None = No
     centres = np.column_stack([minx + (tx + 0.5) * tile, miny + (ty + 0.5) * tile])
     reach = r_v + tile * math.sqrt(0.5) + 1e-9 * (1 + r_v)
     near = _point_segment_distances(centres, a, b) <= reach if len(a) else np.zeros((len(keys), 0), bool)
-    seen = np.zeros(len(samples), dtype=bool)
     for g, members in enumerate(groups):
         w = near[g]
         seen[members] = _seen(samples[members], tree, robots, r_v, a[w], b[w])
+    return seen
+
+
+def coverage_report(scn: Scenario, positions: Any, resolution: float | None = None) -> CoverageReport:
+    """Coverage with line of sight (see coverage_fraction), plus the uncovered sample points."""
+    r_v = scn.robot.visibility
+    free = free_space(scn)
+    samples, cell = sample_grid(free, resolution if resolution else r_v / 25)
+    if len(samples) == 0:
+        return CoverageReport(0.0, samples, cell, 0)
+    seen = visible(scn, samples, positions)
     return CoverageReport(float(seen.mean()), samples[~seen], cell, len(samples))
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import networkx as nx
@@ -20,6 +20,7 @@ from . import metrics
 from .algorithms.coverage import CoveragePlanner, Expansion, Outcome
 from .bodies.disc import DiscRobot
 from .controller import Controller
+from .outcome import analyse
 from .scenario import Scenario
 from .sensing import Camera
 from .snapshot import Snapshot
@@ -319,7 +320,17 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
     for r in ids:
         g.add_edges_from((r, o) for o in sim.camera.neighbours(r) if o > r and o in g)
     bounds = metrics.bounds(scn)
-    cov = metrics.coverage_fraction(scn, pos)
+    # only alive robots see, and only they make the Rips complex
+    alive = [r for r in robots if r.alive]
+    alive_ids = {r.id for r in alive}
+    alive_pos = np.array([(r.x, r.y) for r in alive], dtype=float).reshape(-1, 2)
+    final = analyse(
+        scn,
+        alive_pos,
+        [r.id for r in alive],
+        [(a, b) for a, b in g.edges() if a in alive_ids and b in alive_ids],
+    )
+    cov = final.coverage
     sim._coverage_now = cov
     m: dict[str, Any] = {
         "complete": complete,
@@ -348,7 +359,8 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "sensing_time_s": round(sim.timers.sensing, 4),
         "physics_time_s": round(sim.timers.physics, 4),
         "hop_recomputes": sim.planner.full_recomputes,
+        **final.metrics(),
     }
     caption = "complete" if complete else f"incomplete: {reason}"
-    final = sim.snapshot(caption)
-    return CoverageResult(scn, robots, tuple(sorted(g.edges())), m, scn.coverage.seed, final)
+    shot = replace(sim.snapshot(caption), unreached=tuple(r.rings for r in final.unreached))
+    return CoverageResult(scn, robots, tuple(sorted(g.edges())), m, scn.coverage.seed, shot)

@@ -40,3 +40,6 @@ class Snapshot:
     visibility: float  # r_v
     coverage: float  # coverage fraction so far (nan when not measured)
     caption: str = ""  # extra text (e.g. "complete")
+    # uncovered regions of free space at the end of a run, each as its outline rings (world
+    # coordinates, the outer ring first); the final frame hatches them
+    unreached: tuple[tuple[np.ndarray, ...], ...] = ()

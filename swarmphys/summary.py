@@ -5,22 +5,69 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["summary_line"]
+__all__ = ["certificate_clause", "summary_line", "verdict"]
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def verdict(m: Mapping[str, Any]) -> str:
+    """The algorithm's verdict, corrected by ground truth where the two disagree.
+
+    "complete" means the fence is empty. When reachable free space stayed uncovered anyway, the
+    verdict says so ("fence empty; 43.5 % covered: 14 unreached regions, 540 m^2"); free space
+    that no robot could reach (9.3) is named, not hidden ("complete (12.0 m^2 unreachable)").
+    """
+    if not m["complete"]:
+        return f"INCOMPLETE ({m['incomplete_reason']})"
+    lost = float(m.get("unreachable_area") or 0.0)
+    missed = [r for r in m.get("unreached", ()) if r["area"] - r["unreachable"] > 1e-9]
+    if missed:
+        area = sum(r["area"] for r in missed)
+        text = (
+            f"fence empty; {100 * m['coverage_fraction']:.1f} % covered: "
+            f"{_plural(len(missed), 'unreached region')}, {area:.1f} m^2"
+        )
+        return text + (f" ({lost:.1f} m^2 of free space unreachable)" if lost > 0 else "")
+    return f"complete ({lost:.1f} m^2 unreachable)" if lost > 0 else "complete"
+
+
+def certificate_clause(m: Mapping[str, Any]) -> str | None:
+    """What the Betti numbers of the Rips complex say against the floor's holes (de Silva and
+    Ghrist: b0 = 1 and b1 = floor holes means no coverage hole)."""
+    if "betti" not in m or "floor_holes" not in m:
+        return None
+    (b0, b1), holes = m["betti"], int(m["floor_holes"])
+    head = f"Rips complex b0 = {b0}, b1 = {b1}, floor holes {holes}"
+    if b0 == 1 and b1 == holes:
+        return f"{head}: no coverage hole"
+    why = []
+    if b0 != 1:
+        why.append(f"the network is in {b0} pieces" if b0 > 1 else "no robots")
+    if b1 > holes:
+        why.append(f"{_plural(b1 - holes, 'possible coverage hole')}")
+    elif b1 < holes:
+        why.append(f"{_plural(holes - b1, 'obstacle')} inside triangles or out of the network")
+    return f"{head}: " + ", ".join(why)
 
 
 def summary_line(name: str, m: Mapping[str, Any], video: str | None = None) -> str:
-    """`<name>: <verdict>; robots ...; coverage ...; cycles, physics steps, wall time[; video]`.
+    """`<name>: <verdict>; robots ...; coverage ...; certificate; cycles, physics steps, wall time[; video]`.
 
-    The verdict is the algorithm's own (its fence is empty, or why it stopped); the figures
-    after it are ground truth, so a disagreement between the two shows on the same line.
+    The verdict is the algorithm's own (its fence is empty, or why it stopped), with what ground
+    truth adds to it; the figures after it are ground truth, so a disagreement shows on the line.
     """
-    verdict = "complete" if m["complete"] else f"INCOMPLETE ({m['incomplete_reason']})"
     parts = [
-        f"{name}: {verdict}",
+        f"{name}: {verdict(m)}",
         f"robots {m['robots']} (area bound {m['bound_area']}, ratio {m['ratio']:.3f})",
-        f"coverage {m['coverage_fraction']:.4f}",
-        f"{m['steps']} cycles, {m['physics_steps']} physics steps, {m['wall_time_s']:.2f} s",
+        f"coverage {m['coverage_fraction']:.4f}"
+        + (f" ({m['coverage_reachable']:.4f} of the reachable)" if m.get("unreachable_area") else ""),
     ]
+    cert = certificate_clause(m)
+    if cert:
+        parts.append(cert)
+    parts.append(f"{m['steps']} cycles, {m['physics_steps']} physics steps, {m['wall_time_s']:.2f} s")
     if video:
         parts.append(f"video {video}")
     return "; ".join(parts)

@@ -67,7 +67,9 @@ def test_gif_and_png_written(tmp_path: Path) -> None:
         assert im.n_frames > 10
     with Image.open(out.with_suffix(".png")) as im:
         assert im.size == (960, 720)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.gif", "run.png"]
+    with Image.open(tmp_path / "run-voronoi.png") as im:  # the Voronoi partition beside the video
+        assert im.size == (960, 720)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run-voronoi.png", "run.gif", "run.png"]
 
 
 def test_scenarios_lists_bundled(capsys) -> None:

@@ -38,7 +38,10 @@ COLORS: dict[str, Any] = {
     "caption_bg": (242, 242, 242),
     "caption_line": (180, 180, 180),
     "caption_text": (20, 20, 20),
+    "unreached": (200, 0, 90),  # hatching of free space no robot saw at the end
 }
+
+HATCH_SPACING = 8  # pixels between the hatch lines of unreached regions
 
 EDGE_COLORS: dict[int, RGB] = {
     EdgeKind.NORMAL: (0, 0, 0),
@@ -123,6 +126,7 @@ class FrameRenderer:
             self._free_mask.fill((255, 255, 255, 255))
         self._vis_layer = pg.Surface((w, h), pg.SRCALPHA)
         self._base_markers = [self.world_to_screen(*p) for p in scn.base_stations]
+        self._hatch_layer: Any = None
 
     # ------------------------------------------------------------------ geometry
 
@@ -166,6 +170,10 @@ class FrameRenderer:
             layer.blit(self._free_mask, (0, 0), special_flags=pg.BLEND_RGBA_MULT)
             surf.blit(layer, (0, 0))
 
+        # 1b. free space that stayed uncovered (final frame): hatched, outlined.
+        if snap.unreached:
+            self._draw_unreached(surf, snap.unreached)
+
         # 2. walls (thick dark lines, obstacle outlines included) and base-station markers.
         self._draw_walls(surf)
         body_r = max(2, round(self.length_to_pixels(snap.radius)))
@@ -195,6 +203,38 @@ class FrameRenderer:
         # 5. caption strip.
         self._draw_caption(surf, snap, int(alive_idx.size), n)
         return surf
+
+    def _hatch(self) -> Any:
+        """A full-frame layer of diagonal hatch lines (made once)."""
+        if self._hatch_layer is None:
+            pg = pygame_module()
+            w, h = self.size
+            layer = pg.Surface((w, h), pg.SRCALPHA)
+            layer.fill((0, 0, 0, 0))
+            col = (*COLORS["unreached"], 255)
+            for k in range(-h, w, HATCH_SPACING):
+                pg.draw.line(layer, col, (k, h), (k + h, 0), 1)
+            self._hatch_layer = layer
+        return self._hatch_layer
+
+    def _draw_unreached(self, surf: Any, regions: tuple[tuple[np.ndarray, ...], ...]) -> None:
+        """Hatch each region (its outer ring filled, its holes cut out) and outline it."""
+        pg = pygame_module()
+        mask = pg.Surface(self.size, pg.SRCALPHA)
+        mask.fill((0, 0, 0, 0))
+        outlines = []
+        for rings in regions:
+            pts = [self.world_to_screen_array(r).tolist() for r in rings]
+            if len(pts[0]) >= 3:
+                pg.draw.polygon(mask, (255, 255, 255, 255), pts[0])
+                outlines.append(pts[0])
+            for hole in pts[1:]:
+                if len(hole) >= 3:
+                    pg.draw.polygon(mask, (0, 0, 0, 0), hole)
+        mask.blit(self._hatch(), (0, 0), special_flags=pg.BLEND_RGBA_MULT)
+        surf.blit(mask, (0, 0))
+        for pts in outlines:
+            pg.draw.polygon(surf, COLORS["unreached"], pts, 1)
 
     def _draw_walls(self, surf: Any) -> None:
         pg = pygame_module()
