@@ -66,18 +66,26 @@ def voronoi_cells(
     )
     vor = Voronoi(np.vstack([pts, far]))
     min_edge = min_edge_fraction * _spacing(pts)
+    # every cell at once (shapely's vectorised functions): the vertices of all regions in one
+    # array, a region index per vertex
+    regions = [vor.regions[vor.point_region[i]] for i in range(len(pts))]
+    sizes = np.array([len(r) for r in regions])
+    verts = vor.vertices[np.concatenate(regions)]
+    owner = np.repeat(np.arange(len(pts)), sizes)
+    starts = np.cumsum(sizes) - sizes
+    nxt = np.arange(len(verts)) + 1
+    nxt[starts + sizes - 1] = starts  # each region's last vertex joins its first
+    edge = np.linalg.norm(verts[nxt] - verts, axis=1)
+    sides = np.bincount(owner, weights=edge > min_edge, minlength=len(pts)).astype(int)
+    polys = shapely.polygons(shapely.linearrings(verts, indices=owner))
+    interior = np.asarray(shapely.contains(free, polys), dtype=bool)
+    clipped = np.asarray(shapely.intersection(polys, free), dtype=object)
+    areal = np.isin(shapely.get_type_id(clipped), (3, 6))  # Polygon, MultiPolygon
     cells = []
     for i in range(len(pts)):
-        region = vor.regions[vor.point_region[i]]
-        verts = vor.vertices[region]
-        poly = Polygon(verts)
-        edges = np.linalg.norm(verts - np.roll(verts, -1, axis=0), axis=1)
-        sides = int(np.count_nonzero(edges > min_edge))
-        interior = bool(free.contains(poly))
-        clipped = poly.intersection(free)
-        if not isinstance(clipped, Polygon | MultiPolygon):  # a sliver meeting free space in a line
-            clipped = Polygon()
-        cells.append(VoronoiCell(i, clipped, sides, interior))
+        # a sliver meeting free space only in a line or a point is an empty cell
+        cell = clipped[i] if areal[i] else Polygon()
+        cells.append(VoronoiCell(i, cell, int(sides[i]), bool(interior[i])))
     return cells
 
 
