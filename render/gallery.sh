@@ -12,3 +12,6 @@ cd "$HERE"
 "$SW" run sim_006                    --out sim_006.gif           --every 24 --fps 15 --quiet
 "$SW" run ../tests/floors/pillars.toml --out pillars.gif         --every 16 --fps 15 --quiet
 "$SW" run sb                         --out sb.gif                --every 40 --fps 15 --quiet || true  # narrow passages
+# a real building (ROS map) where the fence empties with rooms unvisited: the final PNG hatches
+# what was missed; every run also writes <name>-voronoi.png, the Voronoi partition of its network
+"$SW" run ipa-apartment              --out ipa-apartment.gif     --every 40 --fps 15 --quiet || true
