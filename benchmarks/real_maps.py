@@ -2,8 +2,8 @@
 and r_v chosen for it (each needs roughly 50-1500 robots; corridors are wider than 3 robot
 diameters), run under both rule sets. Prints a Markdown table; progress goes to stderr.
 
-    nice -n 10 .venv/bin/python benchmarks/real_maps.py [--maps DIR] [--jobs 1] [--max-robots 3000]
-                                                        [--max-cycles 20000] [names...]
+    nice -n 10 .venv/bin/python benchmarks/real_maps.py [--maps DIR] [--jobs 1] [--max-robots 1500]
+                                                        [--max-cycles 6000] [names...]
 
 A run is capped at max_robots robots and max_cycles deployment cycles, so a bad case ends (as
 incomplete, with its reason) instead of running for hours.
@@ -63,8 +63,8 @@ def main() -> None:
     ap.add_argument("names", nargs="*", help="map folders to run (default: all)")
     ap.add_argument("--maps", type=Path, default=MAPS_DIR, help=f"folder of map folders (default {MAPS_DIR})")
     ap.add_argument("--jobs", type=int, default=1)
-    ap.add_argument("--max-robots", type=int, default=3000)
-    ap.add_argument("--max-cycles", type=int, default=20000)
+    ap.add_argument("--max-robots", type=int, default=1500)
+    ap.add_argument("--max-cycles", type=int, default=6000)
     ap.add_argument("--rules", default="swarmphys,thesis")
     a = ap.parse_args()
     folders = [a.maps / n for n in a.names] if a.names else sorted(p for p in a.maps.iterdir() if p.is_dir())

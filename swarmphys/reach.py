@@ -73,8 +73,14 @@ def coverable(scn: Scenario, samples: np.ndarray, region: Polygon | MultiPolygon
     region = robot_region(scn) if region is None else region
     if not len(samples) or region.is_empty:
         return out
+    # within R of the region is seen from its nearest point of it (the disc of radius R around a
+    # robot centre holds no wall), so only the rest needs sight lines
+    near = region.buffer(scn.robot.radius)
+    shapely.prepare(near)
+    out = shapely.contains_xy(near, samples[:, 0], samples[:, 1])
+    rest = np.flatnonzero(~out)
     r_v = scn.robot.visibility
-    stands = _stand_points(region, r_v / 10, samples, r_v)
-    if not len(stands):
-        return out
-    return visible(scn, samples, stands)
+    stands = _stand_points(region, r_v / 10, samples[rest], r_v) if len(rest) else np.zeros((0, 2))
+    if len(stands):
+        out[rest] = visible(scn, samples[rest], stands)
+    return out
