@@ -26,6 +26,7 @@ from shapely.ops import unary_union
 
 __all__ = [
     "DEFAULT_SCENARIO",
+    "LAWS",
     "CoverageParams",
     "DispatchParams",
     "EventSpec",
@@ -74,12 +75,34 @@ class EventSpec:
     at: Point  # mu_E
     lam: float = 1.0  # "lambda" in the file: A_E = lambda I
     threshold: float = 0.001  # F_E
+    after: float = 0.0  # seconds after coverage ends that the event appears
+
+
+LAWS = ("heuristic", "rough")
 
 
 @dataclass(frozen=True)
 class DispatchParams:
-    max_robots: int = 6  # M
+    """Detection (8.3.1), the front-wheeled car (7.5.2) and its control law (7.6.2, A.2).
+
+    Lengths and speeds left unset scale with the robot radius R (`FrontWheeledCar.for_robot`)."""
+
+    max_robots: int = 6  # M: robots in the group, the leader included
     k: float = 0.5  # 8.3.1
+    law: str = "heuristic"  # or "rough" (A.2)
+    route: bool = True  # route around walls through the covered network (beyond the thesis, 10.2)
+    wheelbase: float | None = None  # L; default 1.5 R
+    max_steer: float = 40.0  # gamma_max, degrees
+    max_steer_rate: float = 120.0  # limit on |omega|, degrees per second
+    max_speed: float | None = None  # v_FOR^MAX; default 4 R per second
+    max_reverse: float | None = None  # |v_BACK^MAX|; default half of max_speed
+    k_v: float = 1.0  # proportional velocity constant (1/s)
+    k_o: float = 5.0  # proportional steering constant (1/s)
+    b: float = 0.5  # in (0, 1)
+    epsilon: float = 0.01  # 0 < epsilon << 1
+    time_limit: float = 120.0  # simulated seconds a dispatch may take
+    bearing_noise: float = 0.0  # standard deviation of every bearing measurement, degrees
+    intensity_noise: float = 0.0  # standard deviation of the relative error of an intensity reading
 
 
 @dataclass(frozen=True)
@@ -116,10 +139,15 @@ class Scenario:
         cov = replace(
             self.coverage, **{k: v for k, v in overrides.items() if k in cov_keys and v is not None}
         )
-        unknown = set(overrides) - robot_keys - cov_keys
+        unknown = set(overrides) - robot_keys - cov_keys - {"events", "dispatch"}
         if unknown:
             raise TypeError(f"unknown override(s): {sorted(unknown)}")
-        return validate(replace(self, robot=robot, coverage=cov))
+        extra: dict[str, Any] = {}
+        if overrides.get("events") is not None:  # replaces the file's events
+            extra["events"] = tuple(overrides["events"])
+        if overrides.get("dispatch") is not None:  # a mapping of DispatchParams fields
+            extra["dispatch"] = replace(self.dispatch, **overrides["dispatch"])
+        return validate(replace(self, robot=robot, coverage=cov, **extra))
 
 
 # --------------------------------------------------------------------------- finding files
@@ -268,9 +296,31 @@ _TOP_KEYS = (
 _TOP_REQUIRED = ("name", "boundary", "base_stations", "robot")
 _ROBOT_KEYS = ("radius", "visibility")
 _COVERAGE_KEYS = tuple(CoverageParams.__dataclass_fields__)
-_EVENT_KEYS = ("at", "lambda", "threshold")
+_EVENT_KEYS = ("at", "lambda", "threshold", "after")
 _DISPATCH_KEYS = tuple(DispatchParams.__dataclass_fields__)
-_FLOAT_KEYS = {"radius", "visibility", "p_rim", "p_failure", "placement_noise", "lambda", "threshold", "k"}
+_FLOAT_KEYS = {
+    "radius",
+    "visibility",
+    "p_rim",
+    "p_failure",
+    "placement_noise",
+    "lambda",
+    "threshold",
+    "after",
+    "k",
+    "wheelbase",
+    "max_steer",
+    "max_steer_rate",
+    "max_speed",
+    "max_reverse",
+    "k_v",
+    "k_o",
+    "b",
+    "epsilon",
+    "time_limit",
+    "bearing_noise",
+    "intensity_noise",
+}
 
 
 def _check_keys(
@@ -389,16 +439,53 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
     _integer(file, "coverage.directions", cov.directions, 4)
 
 
-def _check_events(file: str, events: tuple[EventSpec, ...]) -> None:
+def _check_events(file: str, events: tuple[EventSpec, ...], free: Any) -> None:
+    """Each event in free space, with lambda > 0 and a threshold below the peak (detectable)."""
     for i, ev in enumerate(events):
-        _as_point(file, f"events[{i}].at", ev.at)
-        _in_range(file, f"events[{i}].lambda", ev.lam, 0.0, open_lo=True)
-        _in_range(file, f"events[{i}].threshold", ev.threshold, 0.0, open_lo=True)
+        key = f"events[{i}]"
+        at = _as_point(file, f"{key}.at", ev.at)
+        if not free.contains(ShPoint(at)):
+            raise ScenarioError(
+                file, f"{key}.at", f"{_fmt(at)} is not in free space (7.6.1: mu_E is on the floor)"
+            )
+        lam = _in_range(file, f"{key}.lambda", ev.lam, 0.0, open_lo=True)
+        f = _in_range(file, f"{key}.threshold", ev.threshold, 0.0, open_lo=True)
+        top = lam / (2 * math.pi)
+        if f >= top:
+            raise ScenarioError(
+                file,
+                f"{key}.threshold",
+                f"{f:g} is not below the peak intensity lambda / 2 pi = {top:g}: the event is undetectable",
+            )
+        _in_range(file, f"{key}.after", ev.after, 0.0)
 
 
-def _check_dispatch(file: str, dispatch: DispatchParams) -> None:
-    _integer(file, "dispatch.max_robots", dispatch.max_robots, 1)
-    _in_range(file, "dispatch.k", dispatch.k, 0.0, 1.0, open_lo=True, open_hi=True)
+def _optional(file: str, key: str, value: Any, lo: float, hi: float = math.inf) -> None:
+    if value is not None:
+        _in_range(file, key, value, lo, hi, open_lo=True)
+
+
+def _check_dispatch(file: str, d: DispatchParams, radius: float) -> None:
+    _integer(file, "dispatch.max_robots", d.max_robots, 2)
+    _in_range(file, "dispatch.k", d.k, 0.0, 1.0, open_lo=True, open_hi=True)
+    if d.law not in LAWS:
+        raise ScenarioError(file, "dispatch.law", f"expected 'heuristic' or 'rough', got {_show(d.law)}")
+    if not isinstance(d.route, bool):
+        raise ScenarioError(file, "dispatch.route", f"expected true or false, got {_show(d.route)}")
+    _optional(file, "dispatch.wheelbase", d.wheelbase, 0.0, 2.0 * radius)  # the car fits in the body
+    _in_range(file, "dispatch.max_steer", d.max_steer, 0.0, 89.0, open_lo=True)
+    _in_range(file, "dispatch.max_steer_rate", d.max_steer_rate, 0.0, open_lo=True)
+    _optional(file, "dispatch.max_speed", d.max_speed, 0.0)
+    if d.max_reverse is not None:
+        top = d.max_speed if d.max_speed is not None else 4.0 * radius
+        _in_range(file, "dispatch.max_reverse", d.max_reverse, 0.0, top)  # |v_BACK| <= v_FOR (A.2)
+    _in_range(file, "dispatch.k_v", d.k_v, 0.0, open_lo=True)
+    _in_range(file, "dispatch.k_o", d.k_o, 0.0, open_lo=True)
+    _in_range(file, "dispatch.b", d.b, 0.0, 1.0, open_lo=True, open_hi=True)
+    _in_range(file, "dispatch.epsilon", d.epsilon, 0.0, 1.0, open_lo=True, open_hi=True)
+    _in_range(file, "dispatch.time_limit", d.time_limit, 0.0, open_lo=True)
+    _in_range(file, "dispatch.bearing_noise", d.bearing_noise, 0.0, 90.0, open_hi=True)
+    _in_range(file, "dispatch.intensity_noise", d.intensity_noise, 0.0, 1.0, open_hi=True)
 
 
 def _polygon(file: str, key: str, vertices: Any) -> Polygon:
@@ -499,6 +586,7 @@ def validate(scn: Scenario) -> Scenario:
     boundary, obstacles, walls = _check_floor(scn)
     _check_bases(scn, boundary, obstacles, walls)
     _check_coverage(file, scn.coverage)
-    _check_events(file, scn.events)
-    _check_dispatch(file, scn.dispatch)
+    free = boundary.difference(unary_union(obstacles)) if obstacles else boundary
+    _check_events(file, scn.events, free)
+    _check_dispatch(file, scn.dispatch, float(scn.robot.radius))
     return scn

@@ -9,9 +9,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
+from .algorithms.detection import EventReading
+from .events import Event
 from .world import World
 
-__all__ = ["Camera", "Perception", "wrap_angle"]
+__all__ = ["Camera", "EventSensor", "Perception", "wrap_angle"]
 
 
 def wrap_angle(a: float) -> float:
@@ -56,3 +60,45 @@ class Camera:
             ox, oy = self.world.position(o)
             bearings[o] = wrap_angle(math.atan2(oy - py, ox - px) - heading)
         return Perception(rid, bearings)
+
+
+class EventSensor:
+    """What robots sense of an event (7.6.1, 8.3): the intensity at their own place and, through
+    the camera, the bearings of the event (within r_v, in line of sight) and of their neighbours.
+
+    Noise is optional: every bearing gets a Gaussian error of `bearing_noise` rad, every
+    intensity a relative Gaussian error of `intensity_noise` (a reading never turns negative).
+    """
+
+    def __init__(
+        self,
+        camera: Camera,
+        event: Event,
+        rng: np.random.Generator,
+        bearing_noise: float = 0.0,
+        intensity_noise: float = 0.0,
+    ) -> None:
+        self.camera, self.world, self.event = camera, camera.world, event
+        self.rng = rng
+        self.bearing_noise, self.intensity_noise = bearing_noise, intensity_noise
+
+    def _bearing(self, a: float) -> float:
+        if self.bearing_noise > 0.0:
+            a += float(self.rng.normal(0.0, self.bearing_noise))
+        return wrap_angle(a)
+
+    def intensity(self, rid: int) -> float:
+        f = self.event.intensity(self.world.position(rid))
+        if f > 0.0 and self.intensity_noise > 0.0:
+            f *= max(1e-6, 1.0 + float(self.rng.normal(0.0, self.intensity_noise)))
+        return f
+
+    def event_bearing(self, rid: int) -> float | None:
+        p, e = self.world.position(rid), self.event.at
+        if math.dist(p, e) >= self.camera.visibility or not self.world.line_of_sight(p, e):
+            return None
+        return self._bearing(math.atan2(e[1] - p[1], e[0] - p[0]) - self.world.angle(rid))
+
+    def reading(self, rid: int) -> EventReading:
+        bearings = {o: self._bearing(b) for o, b in self.camera.perceive(rid).bearings.items()}
+        return EventReading(rid, self.intensity(rid), self.event_bearing(rid), bearings)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import networkx as nx
@@ -47,10 +47,18 @@ class CoverageResult:
     metrics: dict[str, Any]
     seed: int
     final: Snapshot | None = None
+    dispatch: dict[str, Any] | None = None  # the state file's "dispatch" part, when events ran
+    last: Snapshot | None = None  # the last frame of the dispatch phase, when events ran
 
     @property
     def complete(self) -> bool:
         return bool(self.metrics["complete"])
+
+    @property
+    def events_handled(self) -> bool:
+        """Every event was dispatched and every car reached its target (True without events)."""
+        events = (self.dispatch or {}).get("events", [])
+        return all(e["status"] == "dispatched" and all(e["reached"].values()) for e in events)
 
     def positions(self) -> np.ndarray:
         return np.array([(r.x, r.y) for r in self.robots if r.alive], dtype=float).reshape(-1, 2)
@@ -273,8 +281,10 @@ def run_coverage(
     every: int = 4,
     progress: Callable[[int, int], None] | None = None,
     max_cycles: int | None = None,
+    dispatch: bool = True,
 ) -> CoverageResult:
-    """Run coverage on a validated scenario until the fence is empty or robots/time run out."""
+    """Run coverage on a validated scenario until the fence is empty or robots/time run out;
+    then, when the scenario has events and `dispatch` is set, the dispatch phase (Algorithm 5)."""
     t_start = time.perf_counter()
     sim = Simulation(
         scn,
@@ -306,7 +316,13 @@ def run_coverage(
         if progress is not None:
             progress(len(sim.robot_at), sim.planner.open_items())
     wall = time.perf_counter() - t_start
-    return _result(sim, complete, reason, wall)
+    result = _result(sim, complete, reason, wall)
+    if dispatch and scn.events:
+        from .dispatch import Dispatcher
+
+        phase = Dispatcher(sim, result.edges, on_snapshot=on_snapshot, every=every)
+        result = replace(result, dispatch=phase.run(scn.events), last=phase.final_snapshot())
+    return result
 
 
 def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> CoverageResult:

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["EdgeKind", "Snapshot"]
+__all__ = ["DispatchView", "EdgeKind", "Snapshot"]
 
 
 class EdgeKind:
@@ -20,6 +20,24 @@ class EdgeKind:
     FENCE = 1  # a side with no 2-simplex that is still open for expansion
     OBSTACLE = 2  # a side with no 2-simplex that was tried and found blocked
     FROZEN = 3  # far from the frontier: no computation happens there (forgetting factor)
+
+
+@dataclass(frozen=True)
+class DispatchView:
+    """The dispatch phase at one instant (world frame): the event, the group and its cars."""
+
+    event: tuple[float, float]  # mu_E
+    lam: float  # lambda_E
+    support: float  # R_E: the intensity field is drawn out to here
+    phase: str  # "detect", "drive", "done", ...
+    leader: int = -1  # robot id of A_0, or -1
+    group: tuple[int, ...] = ()  # robot ids of the group (leader first)
+    targets: tuple[tuple[float, float], ...] = ()  # where the cars go
+    moved_from: tuple[tuple[float, float], ...] = ()  # nominal corners of targets that moved
+    cars: tuple[int, ...] = ()  # robot ids driven as cars
+    steering: tuple[float, ...] = ()  # gamma of each car (rad)
+    trails: tuple[np.ndarray, ...] = ()  # (k, 2) path driven so far, one per car
+    routes: tuple[tuple[tuple[float, float], ...], ...] = ()  # planned waypoints, one per car
 
 
 @dataclass(frozen=True)
@@ -40,3 +58,4 @@ class Snapshot:
     visibility: float  # r_v
     coverage: float  # coverage fraction so far (nan when not measured)
     caption: str = ""  # extra text (e.g. "complete")
+    dispatch: DispatchView | None = None  # set during the dispatch phase after coverage

@@ -35,7 +35,7 @@ def state_dict(result: CoverageResult, dispatch: dict[str, Any] | None = None) -
         ],
         "edges": [list(e) for e in result.edges],
         "metrics": dict(result.metrics),
-        "dispatch": dispatch or {},
+        "dispatch": dispatch or result.dispatch or {},
     }
 
 

@@ -23,6 +23,7 @@ BASE = 4  # filter category of base-station robots (robots leaving a base pass t
 _ALL = WALL | ROBOT | BASE
 _WALLS_ONLY = pymunk.ShapeFilter(mask=WALL)
 _ROBOTS_ONLY = pymunk.ShapeFilter(mask=ROBOT | BASE)
+_ANYTHING = pymunk.ShapeFilter(mask=_ALL)
 
 
 @dataclass(frozen=True)
@@ -239,6 +240,10 @@ class World:
         self.time += self.dt
         self.steps += 1
 
+    def wait(self, seconds: float) -> None:
+        """Let time pass with nothing moving (no physics step is needed for that)."""
+        self.time += max(0.0, seconds)
+
     def drain_touches(self) -> list[TouchEvent]:
         """Touch events since the last call, in the order they fired."""
         out, self._touches = self._touches, []
@@ -268,6 +273,32 @@ class World:
     def line_of_sight(self, a: Point, b: Point) -> bool:
         """True when the segment a-b crosses no wall (robots never occlude)."""
         return self.space.segment_query_first(a, b, 0.0, _WALLS_ONLY) is None
+
+    def path_clear(
+        self, a: Point, b: Point, radius: float, ignore: frozenset[int] = frozenset(), robots: bool = True
+    ) -> bool:
+        """True when a disc of `radius` can slide from a to b (a == b: stand at a) without meeting
+        a wall or, when `robots`, a robot that is not in `ignore`."""
+        flt = _ANYTHING if robots else _WALLS_ONLY
+        if a == b:
+            hits = [h.shape for h in self.space.point_query(a, radius, flt)]
+        else:
+            hits = [h.shape for h in self.space.segment_query(a, b, radius, flt)]
+        return all(sh.collision_type == ROBOT and sh.robot_id in ignore for sh in hits)
+
+    def gap(self, rid: int, p: Point, reach: float, ignore: frozenset[int] = frozenset()) -> float:
+        """The free distance robot rid's body would have at p to the nearest wall or other robot
+        not in `ignore` (`reach` when nothing is that near; negative when it would overlap)."""
+        shape = next(iter(self._bodies[rid].shapes))
+        if not ignore:
+            info = self.space.point_query_nearest(p, reach + self.radius, shape.filter)
+            return reach if info is None else min(reach, info.distance - self.radius)
+        near = [
+            h.distance
+            for h in self.space.point_query(p, reach + self.radius, shape.filter)
+            if not (h.shape.collision_type == ROBOT and h.shape.robot_id in ignore)
+        ]
+        return min([reach, *(d - self.radius for d in near)])
 
     def robots_within(self, point: Point, distance: float) -> list[int]:
         """Ids of robots whose centre lies closer than `distance` to point (pymunk's index)."""

@@ -456,9 +456,9 @@ BAD = [
     (
         "bad-dispatch-max",
         "visibility = 2.0\n",
-        "visibility = 2.0\n[dispatch]\nmax_robots = 0\n",
+        "visibility = 2.0\n[dispatch]\nmax_robots = 1\n",
         "dispatch.max_robots",
-        "at least 1",
+        "at least 2",
     ),
     ("bad-name", 'name = "room"', 'name = "my room"', "name", "letters, digits"),
     ("empty-name", 'name = "room"', 'name = ""', "name", "must not be empty"),

@@ -1,5 +1,6 @@
-"""Body kinds that live in the world: disc robots for coverage (and, later, front-wheeled cars)."""
+"""Body kinds that live in the world: disc robots for coverage, front-wheeled cars for dispatch."""
 
+from .car import Car, CarState, FrontWheeledCar
 from .disc import DiscRobot
 
-__all__ = ["DiscRobot"]
+__all__ = ["Car", "CarState", "DiscRobot", "FrontWheeledCar"]

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..scenario import Point, Scenario
-from ..snapshot import EdgeKind, Snapshot
+from ..snapshot import DispatchView, EdgeKind, Snapshot
 from ._pg import even, pygame_module
 
 __all__ = ["COLORS", "EDGE_COLORS", "FrameRenderer"]
@@ -38,6 +38,12 @@ COLORS: dict[str, Any] = {
     "caption_bg": (242, 242, 242),
     "caption_line": (180, 180, 180),
     "caption_text": (20, 20, 20),
+    "event": (255, 70, 0),  # the intensity field (alpha follows the intensity) and its centre
+    "leader": (220, 0, 0),
+    "car": (130, 0, 200),  # rings of the cars, their trails and targets
+    "route": (190, 150, 235),
+    "moved": (150, 150, 150),
+    "steer": (20, 20, 20),
 }
 
 EDGE_COLORS: dict[int, RGB] = {
@@ -123,6 +129,7 @@ class FrameRenderer:
             self._free_mask.fill((255, 255, 255, 255))
         self._vis_layer = pg.Surface((w, h), pg.SRCALPHA)
         self._base_markers = [self.world_to_screen(*p) for p in scn.base_stations]
+        self._fields: dict[tuple[float, float, float, float], Any] = {}
 
     # ------------------------------------------------------------------ geometry
 
@@ -166,6 +173,9 @@ class FrameRenderer:
             layer.blit(self._free_mask, (0, 0), special_flags=pg.BLEND_RGBA_MULT)
             surf.blit(layer, (0, 0))
 
+        if snap.dispatch is not None:
+            surf.blit(self._field(snap.dispatch), (0, 0))
+
         # 2. walls (thick dark lines, obstacle outlines included) and base-station markers.
         self._draw_walls(surf)
         body_r = max(2, round(self.length_to_pixels(snap.radius)))
@@ -188,13 +198,93 @@ class FrameRenderer:
                 for p, q in zip(a, b, strict=True):
                     line(surf, color, p, q, self.edge_width)
 
+        if snap.dispatch is not None:
+            self._draw_plan(surf, snap.dispatch, body_r)
+
         # 4. robot bodies at true size.
         if n:
             self._draw_robots(surf, snap, spos, alive, body_r)
+        if snap.dispatch is not None:
+            self._draw_group(surf, snap, spos, body_r)
 
         # 5. caption strip.
         self._draw_caption(surf, snap, int(alive_idx.size), n)
         return surf
+
+    # ------------------------------------------------------------------ dispatch
+
+    def _field(self, view: DispatchView) -> Any:
+        """The event's intensity field out to R_E (alpha proportional to f_E / peak), clipped to
+        free space; one layer per event, cached."""
+        key = (view.event[0], view.event[1], view.lam, view.support)
+        layer = self._fields.get(key)
+        if layer is not None:
+            return layer
+        pg = pygame_module()
+        w, h = self.size
+        cols = (np.arange(w) - self._sx0) / self.scale - view.event[0]
+        rows = (self._sy0 - np.arange(h)) / self.scale - view.event[1]
+        r2 = rows[:, None] ** 2 + cols[None, :] ** 2
+        alpha = np.where(r2 <= view.support**2, 170.0 * np.exp(-0.5 * view.lam * r2), 0.0)
+        rgba = np.empty((h, w, 4), dtype=np.uint8)
+        rgba[..., :3] = COLORS["event"]
+        rgba[..., 3] = alpha.astype(np.uint8)
+        layer = pg.image.frombuffer(rgba.tobytes(), (w, h), "RGBA").copy()
+        layer.blit(self._free_mask, (0, 0), special_flags=pg.BLEND_RGBA_MULT)
+        self._fields = {key: layer}  # one event at a time
+        return layer
+
+    def _draw_plan(self, surf: Any, view: DispatchView, r: int) -> None:
+        """Routes, trails, targets (and where moved ones came from), the event's centre."""
+        pg = pygame_module()
+        for route, trail in zip(view.routes, view.trails or [None] * len(view.routes), strict=False):
+            pts = ([tuple(trail[0])] if trail is not None and len(trail) else []) + list(route)
+            if len(pts) >= 2:
+                pg.draw.lines(surf, COLORS["route"], False, self.world_to_screen_array(pts).tolist(), 1)
+        for trail in view.trails:
+            if len(trail) >= 2:
+                pg.draw.lines(surf, COLORS["car"], False, self.world_to_screen_array(trail).tolist(), 2)
+        for p in view.moved_from:
+            x, y = self.world_to_screen(*p)
+            d = max(3, r // 2)
+            pg.draw.line(surf, COLORS["moved"], (x - d, y - d), (x + d, y + d), 2)
+            pg.draw.line(surf, COLORS["moved"], (x - d, y + d), (x + d, y - d), 2)
+        for p in view.targets:
+            x, y = self.world_to_screen(*p)
+            pg.draw.circle(surf, COLORS["car"], (x, y), r, 2)
+            pg.draw.line(surf, COLORS["car"], (x - r, y), (x + r, y), 1)
+            pg.draw.line(surf, COLORS["car"], (x, y - r), (x, y + r), 1)
+        ex, ey = self.world_to_screen(*view.event)
+        pg.draw.circle(surf, COLORS["event"], (ex, ey), max(3, r // 2 + 2))
+        pg.draw.circle(surf, COLORS["leader"], (ex, ey), max(3, r // 2 + 2), 1)
+
+    def _draw_group(self, surf: Any, snap: Snapshot, spos: np.ndarray, r: int) -> None:
+        """Rings round the leader and the cars; each car's front wheel at its steering angle."""
+        pg = pygame_module()
+        view = snap.dispatch
+        assert view is not None
+        index = {int(rid): k for k, rid in enumerate(np.asarray(snap.ids).reshape(-1))}
+        if view.leader in index:
+            pg.draw.circle(surf, COLORS["leader"], spos[index[view.leader]].tolist(), r + 3, 2)
+        steer = dict(zip(view.cars, view.steering, strict=False))
+        for rid in view.cars:
+            if rid not in index:
+                continue
+            k = index[rid]
+            x, y = spos[k].tolist()
+            pg.draw.circle(surf, COLORS["car"], (x, y), r + 3, 2)
+            heading = float(snap.angles[k])
+            gamma = steer.get(rid, 0.0)
+            fx, fy = x + 0.55 * r * math.cos(heading), y - 0.55 * r * math.sin(heading)
+            a = heading + gamma
+            half = 0.45 * r
+            pg.draw.line(
+                surf,
+                COLORS["steer"],
+                (fx - half * math.cos(a), fy + half * math.sin(a)),
+                (fx + half * math.cos(a), fy - half * math.sin(a)),
+                max(2, r // 4),
+            )
 
     def _draw_walls(self, surf: Any) -> None:
         pg = pygame_module()
