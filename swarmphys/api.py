@@ -33,8 +33,10 @@ def run(
     **overrides: Any,
 ) -> CoverageResult:
     """Run coverage of a scenario (path, bundled name or Scenario) with overrides such as
-    seed=, radius=, visibility=, rules=, max_robots=; optionally write a video (.mp4/.gif,
-    with a PNG of the final network beside it), a PNG alone, and the state file."""
+    seed=, radius=, visibility=, rules=, max_robots=, events=[EventSpec, ...] (replaces the
+    file's), dispatch={"law": "rough", ...}; then the dispatch phase when there are events.
+    Optionally write a video (.mp4/.gif, with a PNG of the last frame beside it), a PNG alone,
+    and the state file."""
     scn = (
         scenario.with_overrides(**overrides)
         if isinstance(scenario, Scenario)
@@ -58,10 +60,11 @@ def run(
             result = run_coverage(
                 scn, on_snapshot=sink, every=every, progress=progress, incremental=incremental
             )
-            rec.finish(result.final, hold=int(fps))
+            rec.finish(result.last or result.final, hold=int(fps))
         png = png or Path(video).with_suffix(".png")
-    if png is not None and result.final is not None:
-        render_png(scn, result.final, png)
+    last = result.last or result.final  # the end of the dispatch phase when events ran
+    if png is not None and last is not None:
+        render_png(scn, last, png)
     if state is not None:
         from .state import write_state
 

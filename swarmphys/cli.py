@@ -1,7 +1,8 @@
 """Command line: `swarmphys run`, `swarmphys scenarios`, ... A thin layer over the Python API.
 
-Exit status: 0 coverage complete, 1 ended incomplete, 2 bad input (one message, no traceback),
-3 an internal error (reported in one line; nothing is left half-written).
+Exit status: 0 coverage complete (and every event dispatched with every car at its target),
+1 ended incomplete, 2 bad input (one message, no traceback), 3 an internal error (reported in
+one line; nothing is left half-written).
 
 Each subcommand is a :class:`Subcommand` (its arguments and its handler); a new one lives in its
 own module and is added to :data:`SUBCOMMANDS`. Handlers raise :class:`BadInput` (or
@@ -12,13 +13,22 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
-from .scenario import DEFAULT_SCENARIO, ScenarioError, bundled_scenarios, load_scenario
+from .scenario import (
+    DEFAULT_SCENARIO,
+    LAWS,
+    EventSpec,
+    Scenario,
+    ScenarioError,
+    bundled_scenarios,
+    load_scenario,
+)
 from .summary import summary_line
 
 __all__ = ["SUBCOMMANDS", "BadInput", "Subcommand", "main", "writable"]
@@ -61,6 +71,15 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument("--visibility", type=float, help="visibility r_v")
     run.add_argument("--max-robots", type=int, help="robots the base stations can emit in all")
     run.add_argument("--rules", choices=("swarmphys", "thesis"), help="deployment rules")
+    run.add_argument(
+        "--event",
+        action="append",
+        default=[],
+        metavar="X,Y[,LAMBDA]",
+        help="an event after coverage at (X, Y) with amplitude LAMBDA (default 1); repeatable, "
+        "added after the scenario's [[events]]",
+    )
+    run.add_argument("--law", choices=LAWS, help="the cars' control law (overrides [dispatch] law)")
     run.add_argument("--every", type=int, default=4, help="a video frame every K physics steps (default 4)")
     run.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
     run.add_argument("--no-video", action="store_true", help="write no video (and no PNG)")
@@ -102,6 +121,33 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
     return out
 
 
+def _parse_event(text: str) -> EventSpec:
+    parts = text.split(",")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        values = []
+    if len(values) not in (2, 3):
+        raise BadInput(f"--event {text}: expected X,Y or X,Y,LAMBDA (numbers)")
+    return EventSpec((values[0], values[1]), *values[2:])
+
+
+def _with_events(scn: Scenario, texts: list[str], law: str | None) -> Scenario:
+    """The scenario with the --event events after its own, and --law; refused like the file's."""
+    extra = [_parse_event(t) for t in texts]
+    if not extra and law is None:
+        return scn
+    try:
+        return scn.with_overrides(
+            events=scn.events + tuple(extra), dispatch={"law": law} if law is not None else None
+        )
+    except ScenarioError as err:
+        m = re.fullmatch(r"events\[(\d+)\]\.(\w+)", err.key)
+        if m is None or int(m[1]) < len(scn.events):
+            raise
+        raise BadInput(f"--event {texts[int(m[1]) - len(scn.events)]}: {m[2]}: {err.problem}") from None
+
+
 def _cmd_run(a: argparse.Namespace) -> int:
     from .api import run
 
@@ -115,6 +161,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
         max_robots=a.max_robots,
         rules=a.rules,
     )
+    scn = _with_events(scn, a.event, a.law)
     out = _check_out(a.out, scn.name, a.no_video)
     if a.state:
         writable("--state", Path(a.state))
@@ -124,8 +171,9 @@ def _cmd_run(a: argparse.Namespace) -> int:
     finally:
         close_bar()
     if not a.quiet:
-        print(summary_line(scn.name, result.metrics, str(out) if out else None), file=sys.stderr)
-    return 0 if result.complete else 1
+        video = str(out) if out else None
+        print(summary_line(scn.name, result.metrics, video, result.dispatch), file=sys.stderr)
+    return 0 if result.complete and result.events_handled else 1
 
 
 def _cmd_scenarios(a: argparse.Namespace) -> int:

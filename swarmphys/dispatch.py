@@ -245,7 +245,7 @@ class Dispatcher:
         dist_left = {r: math.dist((final[r].x, final[r].y), world_targets[r]) for r in cars}
         entry["final_distance"] = {str(r): _r(dist_left[r]) for r in cars}
         entry["reached"] = {str(r): bool(dist_left[r] <= self.model.wheelbase + 1e-9) for r in cars}
-        entry["time_s"] = _r(max(d.time_s for d in drives.values()))
+        entry["time_s"] = _r(max((d.time_s for d in drives.values()), default=0.0))
         entry["wall_touches"] = {str(r): drives[r].wall_touches for r in cars}
         entry["robot_touches"] = {str(r): drives[r].robot_touches for r in cars}
         entry["link_lost"] = {str(r): drives[r].link_lost for r in cars}

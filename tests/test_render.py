@@ -240,3 +240,36 @@ def test_save_png_array(tmp_path):
     save_png(a, tmp_path / "a.png")
     with Image.open(tmp_path / "a.png") as im:
         assert im.size == (30, 20) and im.convert("RGB").getpixel((5, 5)) == (200, 0, 0)
+
+
+def test_dispatch_layer(renderer):
+    """The event's field (strongest at its centre, none beyond R_E), targets, trails, the car's steering."""
+    from swarmphys.snapshot import DispatchView
+
+    view = DispatchView(
+        event=(8.0, 6.0),
+        lam=1.0,
+        support=1.2,
+        phase="drive",
+        leader=10,
+        group=(10, 12),
+        targets=((9.0, 7.0),),
+        cars=(12,),
+        steering=(0.5,),
+        trails=(np.array([[5.0, 6.0], [5.5, 6.5], [6.0, 6.8]]),),
+        routes=(((9.0, 7.0),),),
+    )
+    plain = renderer.render(make_snapshot())
+    surf = renderer.render(make_snapshot(dispatch=view))
+    near = rgb(surf, renderer.world_to_screen(8.3, 5.7))
+    far = rgb(surf, renderer.world_to_screen(8.0 + 0.6, 6.0 - 0.6))
+    outside = renderer.world_to_screen(9.5, 4.5)  # beyond R_E: the field leaves it as it was
+    assert near[0] > 240 and near[2] < 150, near  # orange-red near the centre
+    assert far[2] > near[2]  # paler farther out
+    assert rgb(surf, outside) == rgb(plain, outside)
+    # the target ring (purple) and the trail
+    tx, ty = renderer.world_to_screen(9.0, 7.0)
+    ring = [rgb(surf, (tx + dx, ty)) for dx in range(-12, 13)]
+    assert any(r < 180 and g < 60 and b > 150 for r, g, b in ring), ring
+    r, g, b = rgb(surf, renderer.world_to_screen(5.5, 6.5))
+    assert r < 180 and g < 60 and b > 150, (r, g, b)
