@@ -9,7 +9,8 @@ path the law's command would drive in the next `horizon` seconds (eq. 7.3 predic
 frame). If its body would come closer than `margin` to a wall or another body (or closer than
 it already is), it manoeuvres instead, in the strokes of a K-turn: full lock toward the
 waypoint going forward, the opposite lock going backward, each stroke held until it is
-blocked in turn or the car faces its waypoint.
+blocked in turn or the car faces its waypoint. When only cars with the right of way are in
+the way it waits for them; a target inside a turning circle is backed away from first.
 """
 
 from __future__ import annotations
@@ -50,6 +51,7 @@ class CarController:
         self.stroke = 0  # 0: the law drives; +1 / -1: a forward / backward stroke of a K-turn
         self.strokes = 0  # strokes begun so far (how often the look ahead overruled the law)
         self.waits = 0  # steps spent waiting for a car with the right of way
+        self.near_time = 0.0  # seconds spent close to the target without arriving
 
     def reroute(self, route: Sequence[Point]) -> None:
         """Follow a new route (same target) from its first waypoint."""
@@ -84,39 +86,43 @@ class CarController:
         if not self.last_leg and math.dist((o.x, o.y), self.target) < self.switch:
             self.leg += 1
         v, omega = control(self.law, o, self.target, self.params)
-        if look is None:
-            return v, omega
         m = self.model
-        need = min(self.margin, look([(0.0, 0.0)])) - 1e-3 * m.wheelbase
-
-        def safe(speed: float, steer_goal: float) -> bool:
-            # a stroke can stop at once (v is an input), so it looks only a few steps ahead
-            return speed == 0.0 or look(self._predict(gamma, steer_goal, speed, self.stroke_horizon)) >= need
-
-        ahead = self._predict(gamma, m.steer(gamma, m.limit(v, omega)[1], self.dt), v, self.horizon)
-        law_ok = (v == 0.0 or look(ahead) >= need) and not (pressed and self.stroke == 0)
-        if pressed and self.stroke != 0:
-            self.stroke = -self.stroke
-            self.strokes += 1
-        blocked_by_cars = (
-            not law_ok
-            and look_past is not None
-            and not pressed
-            and look_past(ahead) >= min(self.margin, look_past([(0.0, 0.0)])) - 1e-3 * m.wheelbase
-        )
-        if blocked_by_cars:
-            self.waits += 1
-            return 0.0, omega  # only a car with the right of way is in the way: wait for it
+        d = math.dist((o.x, o.y), self.target)
         dtheta = math.remainder(math.atan2(self.target[1] - o.y, self.target[0] - o.x) - o.theta, 2 * math.pi)
-        if self.stroke == 0 or (abs(dtheta) < self.face and law_ok):
-            self.stroke = 0
+        turn = 1.0 if dtheta >= 0.0 else -1.0
+        # A target inside a turning circle cannot be reached going forward: the law orbits it for
+        # ever (a limit cycle the open-field grid of Figs. 8.15 / 8.16 never meets, but a car
+        # that had to give way or back out can). Circling near it for longer than a lap and a
+        # half, the car backs off in a stroke and comes in again.
+        near = self.last_leg and d < 2.0 * m.min_turn_radius + m.wheelbase
+        self.near_time = self.near_time + self.dt if near else 0.0
+        if self.stroke == 0 and self.near_time > 3.0 * math.pi * m.min_turn_radius / m.max_speed:
+            self.stroke, self.strokes, self.near_time = -1, self.strokes + 1, 0.0
+        need = -math.inf if look is None else min(self.margin, look([(0.0, 0.0)])) - 1e-3 * m.wheelbase
+
+        def safe(speed: float, steer_goal: float, horizon: float) -> bool:
+            return (
+                look is None or speed == 0.0 or look(self._predict(gamma, steer_goal, speed, horizon)) >= need
+            )
+
+        steer_goal = m.steer(gamma, m.limit(v, omega)[1], self.dt)
+        law_ok = safe(v, steer_goal, self.horizon) and not (pressed and self.stroke == 0)
+        if pressed and self.stroke != 0:
+            self.stroke, self.strokes = -self.stroke, self.strokes + 1
+        if not law_ok and look_past is not None and not pressed:
+            ahead = self._predict(gamma, steer_goal, v, self.horizon)
+            if look_past(ahead) >= min(self.margin, look_past([(0.0, 0.0)])) - 1e-3 * m.wheelbase:
+                self.waits += 1
+                return 0.0, omega  # only a car with the right of way is in the way: wait for it
+        if self.stroke != 0 and abs(dtheta) < self.face and law_ok:
+            self.stroke = 0  # facing the waypoint with the way clear: the law drives again
+        if self.stroke == 0:
             if law_ok:
                 return v, omega
-            self.strokes += 1
-            self.stroke = 1
-        turn = 1.0 if dtheta >= 0.0 else -1.0
+            self.stroke, self.strokes = 1, self.strokes + 1
+        # a stroke can stop at once (v is an input), so it looks only a few steps ahead
         for speed, goal in self._strokes(self.stroke, turn):
-            if speed != 0.0 and safe(speed, goal):
+            if safe(speed, goal, self.stroke_horizon):
                 self.stroke = 1 if speed > 0.0 else -1
                 return speed, (goal - gamma) / self.dt
         return 0.0, (turn * m.max_steer - gamma) / self.dt  # boxed in: stand still, steer

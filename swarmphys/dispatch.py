@@ -50,6 +50,7 @@ Point = tuple[float, float]
 
 _STREAM = 6  # RNG stream id of the dispatch phase: default_rng([seed, 6, event index])
 _STALL_S = 10.0  # a car that gets no nearer its waypoint for this long gives up
+_WIDER = 4  # circles of radius d_0 + R, ..., d_0 + 4 R searched when the polygon's has no room
 _REPLANS = 2  # new routes a stuck car asks for (after half of _STALL_S each) before it gives up
 
 
@@ -201,13 +202,19 @@ class Dispatcher:
         entry["true"] = {str(r): _pose_list(truth[r]) for r in group}
         frame = truth[det.leader]
         local_truth = {r: compose(invert(frame), truth[r]) for r in group}
-        errors = [
-            math.dist((loc.poses[r].x, loc.poses[r].y), (local_truth[r].x, local_truth[r].y)) for r in group
-        ]
-        entry["localisation_error"] = _r(max(errors))
-        entry["heading_error"] = _r(
-            max(abs(math.remainder(loc.poses[r].theta - local_truth[r].theta, 2 * math.pi)) for r in group)
-        )
+        # ground truth: how far each localised pose is from the true one (unrounded, for the noise study)
+        errors = {
+            r: (
+                math.dist((loc.poses[r].x, loc.poses[r].y), (local_truth[r].x, local_truth[r].y)),
+                abs(math.remainder(loc.poses[r].theta - local_truth[r].theta, 2 * math.pi)),
+            )
+            for r in group
+        }
+        entry["localisation_errors"] = {
+            str(r): [float(f"{a:.4g}"), float(f"{b:.4g}")] for r, (a, b) in errors.items()
+        }
+        entry["localisation_error"] = float(f"{max(a for a, _ in errors.values()):.4g}")
+        entry["heading_error"] = float(f"{max(b for _, b in errors.values()):.4g}")
         view = replace(view, leader=det.leader, group=group)
         if len(group) < 2:  # Algorithm 5: only a group of two or more is dispatched
             entry["status"] = "too few robots"
@@ -295,24 +302,29 @@ class Dispatcher:
         moved: dict[int, tuple[Point, str]] = {}
         fixed: list[Point] = []
 
+        first = {r: self._leaving(r, frame, ignore) for r in cars}
+
         def ok(p: Point) -> bool:
             return (
                 clear(p, p)
                 and all(math.dist(p, q) >= self.near for q in taken)
-                and any(roadmap.route(s, p) is not None for s in starts.values())
+                and any(roadmap.route(starts[r], p, first[r]) is not None for r in cars)
             )
 
         centre = loc.event
         for t in nominal:
-            p = t if ok(t) else circle_search(centre, rho, t, ok)
-            if p is None:  # no room anywhere on the circle: one car fewer goes
+            p = t if ok(t) else None
+            for grow in range(_WIDER + 1):  # no room on the circle: a little farther out
+                if p is None:
+                    p = circle_search(centre, rho + grow * self.radius, t, ok)
+            if p is None:  # no room anywhere near the circle: one car fewer goes
                 continue
             if p != t:
                 moved[len(fixed)] = (t, self._why(self._apply(frame, t), ignore))
             taken.append(p)
             fixed.append(p)
         routes_for: dict[tuple[int, int], list[Point] | None] = {
-            (r, k): roadmap.route(starts[r], fixed[k]) for r in cars for k in range(len(fixed))
+            (r, k): roadmap.route(starts[r], fixed[k], first[r]) for r in cars for k in range(len(fixed))
         }
 
         def cost(r: int, k: int) -> float:
@@ -330,6 +342,18 @@ class Dispatcher:
             routes[r] = route
         moved_by_car = {r: moved[order[r]] for r in targets if order[r] in moved}
         return _Plan(targets, moved_by_car, routes, direct)
+
+    def _leaving(self, rid: int, frame: Pose, ignore: frozenset[int]) -> Callable[[Point, Point], bool]:
+        """The look along a leg that leaves where car rid stands: the margin is what it has there
+        when that is less than the roadmap's (a robot coverage parked against a wall)."""
+        here = self.world.position(rid)
+        room = self.world.gap(rid, here, self.clearance, ignore - {rid}) + self.radius
+        radius = min(self.clearance, 0.999 * room)
+
+        def clear(a: Point, b: Point) -> bool:
+            return self.world.path_clear(self._apply(frame, a), self._apply(frame, b), radius, ignore=ignore)
+
+        return clear
 
     def _why(self, p: Point, cars: frozenset[int]) -> str:
         """Why a corner had to move (ground truth, for the state file only)."""

@@ -48,33 +48,36 @@ class Roadmap:
                     g.add_edge(i, j, weight=d)
         self.graph = g
 
-    def _attach(self, g: nx.Graph[int | str], name: str, p: Point) -> None:
+    def _attach(self, g: nx.Graph[int | str], name: str, p: Point, clear: Clear) -> None:
         g.add_node(name)
         for i, q in enumerate(self.points):
             d = math.dist(p, q)
-            if d <= self.max_leg and self.clear(p, q):
+            if d <= self.max_leg and clear(p, q):
                 g.add_edge(name, i, weight=d)
 
-    def route(self, start: Point, goal: Point) -> list[Point] | None:
+    def route(self, start: Point, goal: Point, start_clear: Clear | None = None) -> list[Point] | None:
         """Waypoints from start to goal (goal last, start not included), or None when no chain of
-        clear legs joins them."""
-        if self.clear(start, goal):
+        clear legs joins them. `start_clear` judges the legs that leave the start (a car that
+        stands closer to a wall than the roadmap's margin may still drive away from it)."""
+        first = start_clear or self.clear
+        if first(start, goal):
             return [goal]
         g = self.graph.copy()
-        self._attach(g, "start", start)
-        self._attach(g, "goal", goal)
+        self._attach(g, "start", start, first)
+        self._attach(g, "goal", goal, self.clear)
         try:
             chain = nx.dijkstra_path(g, "start", "goal")
         except nx.NetworkXNoPath:
             return None
         pts = [start] + [self.points[n] for n in chain[1:-1] if isinstance(n, int)] + [goal]
-        return self._pull_tight(pts)
+        return self._pull_tight(pts, first)
 
-    def _pull_tight(self, pts: list[Point]) -> list[Point]:
+    def _pull_tight(self, pts: list[Point], first: Clear) -> list[Point]:
         """From each waypoint, jump to the farthest later one with a clear leg."""
         out, i = [], 0
         while i < len(pts) - 1:
-            j = next(j for j in range(len(pts) - 1, i, -1) if j == i + 1 or self.clear(pts[i], pts[j]))
+            clear = first if i == 0 else self.clear
+            j = next(j for j in range(len(pts) - 1, i, -1) if j == i + 1 or clear(pts[i], pts[j]))
             out.append(pts[j])
             i = j
         return out
