@@ -214,8 +214,8 @@ class FrameRenderer:
     # ------------------------------------------------------------------ dispatch
 
     def _field(self, view: DispatchView) -> Any:
-        """The event's intensity field out to R_E (alpha proportional to f_E / peak), clipped to
-        free space; one layer per event, cached."""
+        """The event's intensity field out to R_E in six bands of f_E / peak (the contour circles
+        of 7.6.1; bands also keep GIF palettes small), clipped to free space; cached per event."""
         key = (view.event[0], view.event[1], view.lam, view.support)
         layer = self._fields.get(key)
         if layer is not None:
@@ -225,7 +225,8 @@ class FrameRenderer:
         cols = (np.arange(w) - self._sx0) / self.scale - view.event[0]
         rows = (self._sy0 - np.arange(h)) / self.scale - view.event[1]
         r2 = rows[:, None] ** 2 + cols[None, :] ** 2
-        alpha = np.where(r2 <= view.support**2, 170.0 * np.exp(-0.5 * view.lam * r2), 0.0)
+        level = np.ceil(6.0 * np.exp(-0.5 * view.lam * r2)) / 6.0  # 1/6, 2/6, ... of the peak
+        alpha = np.where(r2 <= view.support**2, 25.0 + 145.0 * level, 0.0)
         rgba = np.empty((h, w, 4), dtype=np.uint8)
         rgba[..., :3] = COLORS["event"]
         rgba[..., 3] = alpha.astype(np.uint8)
