@@ -12,3 +12,5 @@ cd "$HERE"
 "$SW" run sim_006                    --out sim_006.gif           --every 24 --fps 15 --quiet
 "$SW" run ../tests/floors/pillars.toml --out pillars.gif         --every 16 --fps 15 --quiet
 "$SW" run sb                         --out sb.gif                --every 40 --fps 15 --quiet || true  # narrow passages
+"$ROOT/.venv/bin/python" dispatch_gif.py event-pillar event-pillar.gif   # the dispatch phase (Fig. 10.5)
+"$ROOT/.venv/bin/python" dispatch_gif.py event-25x20 event-25x20.gif     # Figs. 10.1-10.4
