@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any
 import networkx as nx
 import numpy as np
 from scipy.optimize import linear_sum_assignment
+from shapely.geometry import Point as ShPoint
 
 from .algorithms.car_law import LawParams, Odometry
 from .algorithms.detection import EventReading, choose_group, detect
@@ -151,11 +152,42 @@ class Dispatcher:
         return {"events": [self.handle(i, events[i]) for i in order]}
 
     def handle(self, index: int, spec: EventSpec) -> dict[str, Any]:
+        """One event: wait for it, detect, localise, place targets, drive, reconstruct."""
         t_wall = time.perf_counter()
         event = Event(spec.at, spec.lam, spec.threshold)
         appear = self.coverage_end + spec.after
         self.world.wait(appear - self.world.time)  # an event that appears later is waited for
-        entry: dict[str, Any] = {
+        entry = self._new_entry(index, spec, event, appear)
+        view = DispatchView(spec.at, spec.lam, event.radius, "detect")
+        rng = np.random.default_rng([self.scn.coverage.seed, _STREAM, index])
+        sensor = EventSensor(
+            self.camera, event, rng, math.radians(self.params.bearing_noise), self.params.intensity_noise
+        )
+        readings = {
+            rid: sensor.reading(rid) for rid in sorted(self.world.robots_within(spec.at, event.radius))
+        }
+        det = detect(readings, spec.lam, self.scn.robot.visibility, self.params.k)
+        entry["sensed_by"] = sum(1 for r in readings.values() if r.intensity > 0)
+        if det.leader is None:
+            entry["status"] = "not seen" if entry["sensed_by"] else "not sensed"
+            self._emit(view, f"event {index + 1}: {entry['status']}")
+        else:
+            loc = localise(readings, spec.lam, det.leader)
+            group = choose_group(det, loc.poses, self.params.max_robots)
+            entry.update(detected=[det.leader, *det.kept], leader=det.leader, robots=list(group))
+            self._record_localisation(entry, loc, group)
+            view = replace(view, leader=det.leader, group=group)
+            if len(group) < 2:  # Algorithm 5: only a group of two or more is dispatched
+                entry["status"] = "too few robots"
+                self._emit(view, f"event {index + 1}: only the leader can go")
+            else:
+                self._dispatch(entry, view, loc, readings, group, index)
+        entry["wall_time_s"] = round(time.perf_counter() - t_wall, 3)
+        return entry
+
+    def _new_entry(self, index: int, spec: EventSpec, event: Event, appear: float) -> dict[str, Any]:
+        """The event's entry in the state file, with the keys of formats.md (filled as it goes)."""
+        return {
             "event": index,
             "at": [_r(spec.at[0]), _r(spec.at[1])],
             "lambda": spec.lam,
@@ -178,57 +210,48 @@ class Dispatcher:
             "law": self.params.law,
             "route": self.params.route,
         }
-        view = DispatchView(spec.at, spec.lam, event.radius, "detect")
-        rng = np.random.default_rng([self.scn.coverage.seed, _STREAM, index])
-        sensor = EventSensor(
-            self.camera, event, rng, math.radians(self.params.bearing_noise), self.params.intensity_noise
-        )
-        sensing = sorted(self.world.robots_within(spec.at, event.radius))
-        readings = {rid: sensor.reading(rid) for rid in sensing}
-        det = detect(readings, spec.lam, self.scn.robot.visibility, self.params.k)
-        entry["sensed_by"] = len([r for r in readings.values() if r.intensity > 0])
-        if det.leader is None:
-            entry["status"] = "not seen" if entry["sensed_by"] else "not sensed"
-            self._emit(view, f"event {index + 1}: {entry['status']}")
-            entry["wall_time_s"] = round(time.perf_counter() - t_wall, 3)
-            return entry
-        loc = localise(readings, spec.lam, det.leader)
-        group = choose_group(det, loc.poses, self.params.max_robots)
-        entry["detected"] = [det.leader, *det.kept]
-        entry["leader"] = det.leader
-        entry["robots"] = list(group)
-        entry["localised"] = {str(r): _pose_list(loc.poses[r]) for r in group}
+
+    def _record_localisation(self, entry: dict[str, Any], loc: Localisation, group: Sequence[int]) -> None:
+        """`localised` as the robots computed it, `true` from the world, and (ground truth) how
+        far apart they are, unrounded for the noise study."""
         truth = {r: self._true_pose(r) for r in group}
+        entry["localised"] = {str(r): _pose_list(loc.poses[r]) for r in group}
         entry["true"] = {str(r): _pose_list(truth[r]) for r in group}
-        frame = truth[det.leader]
-        local_truth = {r: compose(invert(frame), truth[r]) for r in group}
-        # ground truth: how far each localised pose is from the true one (unrounded, for the noise study)
-        errors = {
-            r: (
-                math.dist((loc.poses[r].x, loc.poses[r].y), (local_truth[r].x, local_truth[r].y)),
-                abs(math.remainder(loc.poses[r].theta - local_truth[r].theta, 2 * math.pi)),
+        to_leader = invert(truth[loc.leader])
+        errors = {}
+        for r in group:
+            t, p = compose(to_leader, truth[r]), loc.poses[r]
+            errors[r] = (
+                math.hypot(p.x - t.x, p.y - t.y),
+                abs(math.remainder(p.theta - t.theta, 2 * math.pi)),
             )
-            for r in group
-        }
         entry["localisation_errors"] = {
             str(r): [float(f"{a:.4g}"), float(f"{b:.4g}")] for r, (a, b) in errors.items()
         }
         entry["localisation_error"] = float(f"{max(a for a, _ in errors.values()):.4g}")
         entry["heading_error"] = float(f"{max(b for _, b in errors.values()):.4g}")
-        view = replace(view, leader=det.leader, group=group)
-        if len(group) < 2:  # Algorithm 5: only a group of two or more is dispatched
-            entry["status"] = "too few robots"
-            self._emit(view, f"event {index + 1}: only the leader can go")
-            entry["wall_time_s"] = round(time.perf_counter() - t_wall, 3)
-            return entry
+
+    def _dispatch(
+        self,
+        entry: dict[str, Any],
+        view: DispatchView,
+        loc: Localisation,
+        readings: dict[int, EventReading],
+        group: Sequence[int],
+        index: int,
+    ) -> None:
+        """Targets, routes, the drive and the reconstruct of a group of two or more."""
+        frame = self._true_pose(loc.leader)  # leader frame -> world (for the state file and the look)
         rho = max(math.hypot(*loc.event), min_radius(len(group), self.spacing))
         leader_moves = rho > math.hypot(*loc.event) + 1e-9  # too near the event for the polygon
-        cars = list(group if leader_moves else group[1:])
         entry["polygon_radius"], entry["leader_moves"] = _r(rho), leader_moves
-        plan = self._plan(loc, readings, group, cars, frame, rho, leader_moves)
-        entry["stayed"] = [r for r in cars if r not in plan.targets]  # no room left on the circle
-        cars = [r for r in cars if r in plan.targets]
-        entry["targets"] = {str(r): [_r(v) for v in self._apply(frame, plan.targets[r])] for r in cars}
+        plan = self._plan(
+            loc, readings, group, list(group if leader_moves else group[1:]), frame, rho, leader_moves
+        )
+        cars = [r for r in group if r in plan.targets]
+        entry["stayed"] = [r for r in group[0 if leader_moves else 1 :] if r not in plan.targets]
+        world_targets = {r: self._apply(frame, plan.targets[r]) for r in cars}
+        entry["targets"] = {str(r): [_r(v) for v in world_targets[r]] for r in cars}
         entry["targets_moved"] = {
             str(r): {"from": [_r(v) for v in self._apply(frame, f)], "reason": why}
             for r, (f, why) in plan.moved.items()
@@ -240,32 +263,26 @@ class Dispatcher:
         view = replace(
             view,
             phase="drive",
-            targets=tuple(self._apply(frame, plan.targets[r]) for r in cars),
+            targets=tuple(world_targets[r] for r in cars),
             moved_from=tuple(self._apply(frame, f) for f, _ in plan.moved.values()),
             cars=tuple(cars),
             routes=tuple(tuple(self._apply(frame, p) for p in plan.routes[r]) for r in cars),
         )
-        drives = self._drive(view, loc, cars, plan.routes, det.leader, index)
+        drives = self._drive(view, loc, cars, plan.routes, loc.leader, index)
         final = {r: self._true_pose(r) for r in group}
         entry["final"] = {str(r): _pose_list(final[r]) for r in group}
-        world_targets = {r: self._apply(frame, plan.targets[r]) for r in cars}
-        dist_left = {r: math.dist((final[r].x, final[r].y), world_targets[r]) for r in cars}
-        entry["final_distance"] = {str(r): _r(dist_left[r]) for r in cars}
-        entry["reached"] = {str(r): bool(dist_left[r] <= self.model.wheelbase + 1e-9) for r in cars}
+        left_over = {r: math.dist((final[r].x, final[r].y), world_targets[r]) for r in cars}
+        entry["final_distance"] = {str(r): _r(left_over[r]) for r in cars}
+        entry["reached"] = {str(r): bool(left_over[r] <= self.model.wheelbase + 1e-9) for r in cars}
         entry["time_s"] = _r(max((d.time_s for d in drives.values()), default=0.0))
         entry["wall_touches"] = {str(r): drives[r].wall_touches for r in cars}
         entry["robot_touches"] = {str(r): drives[r].robot_touches for r in cars}
         entry["link_lost"] = {str(r): drives[r].link_lost for r in cars}
         left, connected, parts = self._reconstruct(group)
-        entry["links_left"], entry["connected"], entry["components"] = left, connected, parts
-        entry["status"] = "dispatched"
+        entry.update(links_left=left, connected=connected, components=parts, status="dispatched")
         caption = f"event {index + 1}: links left {left}, {'connected' if connected else 'SPLIT'}"
-        self._emit(
-            replace(view, phase="done", steering=tuple(0.0 for _ in cars), trails=self._trails(drives)),
-            caption,
-        )
-        entry["wall_time_s"] = round(time.perf_counter() - t_wall, 3)
-        return entry
+        view = replace(view, phase="done", steering=tuple(0.0 for _ in cars), trails=self._trails(drives))
+        self._emit(view, caption)
 
     # -- planning -----------------------------------------------------------------------------
     def _plan(
@@ -285,7 +302,7 @@ class Dispatcher:
         if not leader_moves:
             nominal = nominal[1:]  # corner 0 is where the leader stands
         if not self.params.route:  # the thesis (10.2): straight at the targets, walls or not
-            order = self._assign(starts, nominal, lambda s, t: math.dist(s, t))
+            order = self._assign_keys(cars, len(nominal), lambda r, k: math.dist(starts[r], nominal[k]))
             targets = {r: nominal[order[r]] for r in cars}
             return _Plan(targets, {}, {r: [targets[r]] for r in cars}, set(cars))
 
@@ -357,8 +374,6 @@ class Dispatcher:
 
     def _why(self, p: Point, cars: frozenset[int]) -> str:
         """Why a corner had to move (ground truth, for the state file only)."""
-        from shapely.geometry import Point as ShPoint
-
         if not self._free.contains(ShPoint(p)):
             return "in an obstacle or outside the floor"
         if not self.world.path_clear(p, p, self.clearance, robots=False):
@@ -373,12 +388,6 @@ class Dispatcher:
         m = np.array([[cost(r, k) for k in range(n)] for r in cars])
         rows, cols = linear_sum_assignment(m)
         return {cars[i]: int(k) for i, k in zip(rows, cols, strict=True)}
-
-    def _assign(
-        self, starts: dict[int, Point], targets: list[Point], metric: Callable[[Point, Point], float]
-    ) -> dict[int, int]:
-        cars = list(starts)
-        return self._assign_keys(cars, len(targets), lambda r, k: metric(starts[r], targets[k]))
 
     # -- driving ------------------------------------------------------------------------------
     def _drive(

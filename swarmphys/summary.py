@@ -19,9 +19,10 @@ def _event_clause(e: Mapping[str, Any]) -> str:
         return f"{at}: only the leader {e['leader']} qualifies: nothing dispatched"
     reached = sum(1 for v in e["reached"].values() if v)
     touches = sum(e["wall_touches"].values())
+    stayed = f", {len(e['stayed'])} stayed (no room on the circle)" if e.get("stayed") else ""
     return (
         f"{at}: {len(e['robots'])} robots (leader {e['leader']}), {reached}/{len(e['reached'])} reached"
-        f" in {e['time_s']:.1f} s, {touches} wall touches, links left {e['links_left']}, "
+        f" in {e['time_s']:.1f} s{stayed}, {touches} wall touches, links left {e['links_left']}, "
         + ("network connected" if e["connected"] else f"network SPLIT into {e['components']}")
     )
 
