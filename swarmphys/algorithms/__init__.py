@@ -1,4 +1,5 @@
-"""The algorithms: they see robots only through bearings, neighbour ids and touch events."""
+"""The algorithms: they see robots only through bearings, neighbour ids, touch events, event
+intensities and odometry (what the sensors report), never coordinates."""
 
 from .coverage import CoveragePlanner, Expansion, Outcome
 from .rips import rips_complex
