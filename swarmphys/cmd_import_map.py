@@ -69,6 +69,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--name", help="scenario name (default: the YAML file's name, or its folder's for map.yaml)"
     )
+    p.add_argument("--description", help="scenario description (default: the map file, its free area and R)")
     add_map_options(p)
 
 
@@ -101,7 +102,7 @@ def handler(a: argparse.Namespace) -> int:
     src = Path(a.map)
     if not src.is_file():
         raise BadInput(f"{src}: no such map file")
-    made = import_map(src, name=a.name, **map_options(a))
+    made = import_map(src, name=a.name, description=a.description, **map_options(a))
     out = Path(a.out) if a.out else Path(f"{made.scenario.name}.toml")
     if out.suffix.lower() != ".toml":
         raise BadInput(f"--out: {out}: a scenario file ends in .toml")

@@ -593,6 +593,7 @@ def import_map(
     visibility: float = DEFAULT_VISIBILITY,
     base: Point | None = None,
     name: str | None = None,
+    description: str | None = None,
     free_thresh: float | None = None,
     occupied_thresh: float | None = None,
     resolution: float | None = None,
@@ -606,7 +607,8 @@ def import_map(
     poly, where, report = polygonise(m, float(radius), base, tolerance)
     scn = Scenario(
         name=name or _default_name(path),
-        description=f"{path.parent.name}/{path.name}: ROS map, {report.area:.0f} m^2 free, R = {radius:g}",
+        description=description
+        or f"{path.parent.name}/{path.name}: ROS map, {report.area:.0f} m^2 free, R = {radius:g}",
         boundary=tuple((float(x), float(y)) for x, y in poly.exterior.coords[:-1]),
         obstacles=tuple(tuple((float(x), float(y)) for x, y in h.coords[:-1]) for h in poly.interiors),
         base_stations=(where,),
@@ -628,7 +630,7 @@ def load_map(
 ) -> Scenario:
     """A map_server map (YAML + image) as a Scenario; keyword overrides as for load_scenario
     (seed=, rules=, max_robots=, ...). See :func:`import_map` for the report."""
-    map_keys = {"name", "free_thresh", "occupied_thresh", "resolution", "tolerance"}
+    map_keys = {"name", "description", "free_thresh", "occupied_thresh", "resolution", "tolerance"}
     scn = import_map(
         path,
         radius=radius,

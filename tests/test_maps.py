@@ -214,10 +214,12 @@ def test_specks_smaller_than_a_robot_are_filled(tmp_path: Path) -> None:
 def test_import_map_writes_a_scenario_that_loads_the_same(tmp_path: Path, capsys) -> None:
     y = write_map(tmp_path, room_image())
     out = tmp_path / "floor.toml"
-    assert main(["import-map", str(y), "--radius", "0.05", "--visibility", "1.5", "--out", str(out)]) == 0
+    args = ["import-map", str(y), "--radius", "0.05", "--visibility", "1.5", "--description", "a room"]
+    assert main([*args, "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert "free area" in printed and "narrowest passage kept" in printed and "1 obstacles" in printed
     scn = load_scenario(out)
+    assert scn.description == "a room"
     direct = load_map(y, radius=0.05, visibility=1.5)
     assert scn.boundary == direct.boundary and scn.obstacles == direct.obstacles
     assert scn.base_stations == direct.base_stations and scn.robot == direct.robot
