@@ -16,7 +16,7 @@ from .scenario import Scenario, load_scenario
 from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
 
-__all__ = ["render_png", "run"]
+__all__ = ["render_png", "render_voronoi_png", "run", "voronoi_png_path"]
 
 
 def run(
@@ -33,8 +33,11 @@ def run(
     **overrides: Any,
 ) -> CoverageResult:
     """Run coverage of a scenario (path, bundled name or Scenario) with overrides such as
-    seed=, radius=, visibility=, rules=, max_robots=; optionally write a video (.mp4/.gif,
-    with a PNG of the final network beside it), a PNG alone, and the state file."""
+    seed=, radius=, visibility=, rules=, max_robots=, events=[EventSpec, ...] (replaces the
+    file's), dispatch={"law": "rough", ...}; then the dispatch phase when there are events.
+    Optionally write a video (.mp4/.gif, with a PNG of the last frame and
+    `<video name>-voronoi.png`, the Voronoi partition of the covered network, beside it), a PNG alone,
+    and the state file."""
     scn = (
         scenario.with_overrides(**overrides)
         if isinstance(scenario, Scenario)
@@ -58,10 +61,13 @@ def run(
             result = run_coverage(
                 scn, on_snapshot=sink, every=every, progress=progress, incremental=incremental
             )
-            rec.finish(result.final, hold=int(fps))
+            rec.finish(result.last or result.final, hold=int(fps))
         png = png or Path(video).with_suffix(".png")
-    if png is not None and result.final is not None:
-        render_png(scn, result.final, png)
+        if result.final is not None:
+            render_voronoi_png(scn, result.final, voronoi_png_path(video))
+    last = result.last or result.final  # the end of the dispatch phase when events ran
+    if png is not None and last is not None:
+        render_png(scn, last, png)
     if state is not None:
         from .state import write_state
 
@@ -77,3 +83,21 @@ def render_png(
     from .render import render_png as _render_png
 
     return _render_png(scn, snapshot, path, size=size)
+
+
+def voronoi_png_path(video: str | os.PathLike[str]) -> Path:
+    """Where the Voronoi picture of a run goes: `<video name>-voronoi.png` beside the video."""
+    v = Path(video)
+    return v.with_name(f"{v.stem}-voronoi.png")
+
+
+def render_voronoi_png(
+    scn: Scenario, snapshot: Snapshot, path: str | os.PathLike[str], size: tuple[int, int] = (960, 720)
+) -> Path:
+    """A PNG of the Voronoi partition (clipped to free space) of the alive robots of a snapshot."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    from .render.voronoi_png import render_voronoi_png as _render
+    from .voronoi import voronoi_cells
+
+    alive = snapshot.positions[snapshot.alive.astype(bool)]
+    return _render(scn, snapshot, voronoi_cells(scn, alive), path, size=size)

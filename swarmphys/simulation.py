@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import networkx as nx
@@ -20,6 +20,7 @@ from . import metrics
 from .algorithms.coverage import CoveragePlanner, Expansion, Outcome
 from .bodies.disc import DiscRobot
 from .controller import Controller
+from .outcome import analyse
 from .scenario import Scenario
 from .sensing import Camera
 from .snapshot import Snapshot
@@ -47,10 +48,18 @@ class CoverageResult:
     metrics: dict[str, Any]
     seed: int
     final: Snapshot | None = None
+    dispatch: dict[str, Any] | None = None  # the state file's "dispatch" part, when events ran
+    last: Snapshot | None = None  # the last frame of the dispatch phase, when events ran
 
     @property
     def complete(self) -> bool:
         return bool(self.metrics["complete"])
+
+    @property
+    def events_handled(self) -> bool:
+        """Every event was dispatched and every car reached its target (True without events)."""
+        events = (self.dispatch or {}).get("events", [])
+        return all(e["status"] == "dispatched" and all(e["reached"].values()) for e in events)
 
     def positions(self) -> np.ndarray:
         return np.array([(r.x, r.y) for r in self.robots if r.alive], dtype=float).reshape(-1, 2)
@@ -286,8 +295,10 @@ def run_coverage(
     every: int = 4,
     progress: Callable[[int, int], None] | None = None,
     max_cycles: int | None = None,
+    dispatch: bool = True,
 ) -> CoverageResult:
-    """Run coverage on a validated scenario until the fence is empty or robots/time run out."""
+    """Run coverage on a validated scenario until the fence is empty or robots/time run out;
+    then, when the scenario has events and `dispatch` is set, the dispatch phase (Algorithm 5)."""
     t_start = time.perf_counter()
     sim = Simulation(
         scn,
@@ -319,7 +330,13 @@ def run_coverage(
         if progress is not None:
             progress(len(sim.robot_at), sim.planner.open_items())
     wall = time.perf_counter() - t_start
-    return _result(sim, complete, reason, wall)
+    result = _result(sim, complete, reason, wall)
+    if dispatch and scn.events:
+        from .dispatch import Dispatcher
+
+        phase = Dispatcher(sim, result.edges, on_snapshot=on_snapshot, every=every)
+        result = replace(result, dispatch=phase.run(scn.events), last=phase.final_snapshot())
+    return result
 
 
 def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> CoverageResult:
@@ -332,7 +349,17 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
     for r in ids:
         g.add_edges_from((r, o) for o in sim.camera.neighbours(r) if o > r and o in g)
     bounds = metrics.bounds(scn)
-    cov = metrics.coverage_fraction(scn, pos)
+    # only alive robots see, and only they make the Rips complex
+    alive = [r for r in robots if r.alive]
+    alive_ids = {r.id for r in alive}
+    alive_pos = np.array([(r.x, r.y) for r in alive], dtype=float).reshape(-1, 2)
+    final = analyse(
+        scn,
+        alive_pos,
+        [r.id for r in alive],
+        [(a, b) for a, b in g.edges() if a in alive_ids and b in alive_ids],
+    )
+    cov = final.coverage
     sim._coverage_now = cov
     m: dict[str, Any] = {
         "complete": complete,
@@ -361,7 +388,8 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "sensing_time_s": round(sim.timers.sensing, 4),
         "physics_time_s": round(sim.timers.physics, 4),
         "hop_recomputes": sim.planner.full_recomputes,
+        **final.metrics(),
     }
     caption = "complete" if complete else f"incomplete: {reason}"
-    final = sim.snapshot(caption)
-    return CoverageResult(scn, robots, tuple(sorted(g.edges())), m, scn.coverage.seed, final)
+    shot = replace(sim.snapshot(caption), unreached=tuple(r.rings for r in final.unreached))
+    return CoverageResult(scn, robots, tuple(sorted(g.edges())), m, scn.coverage.seed, shot)
