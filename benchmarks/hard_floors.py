@@ -18,7 +18,6 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from swarmphys import floors, run_coverage
-from swarmphys.metrics import reachable_fraction
 from swarmphys.scenario import CoverageParams, RobotSpec, Scenario, validate
 
 WIDTHS = (0.6, 1.0, 1.5, 1.8, 2.0)
@@ -73,12 +72,12 @@ def one(job: tuple[str, object, str]) -> dict:
     else:
         scn = BUILDERS[kind](int(arg), rules=rules)  # type: ignore[call-overload]
     m = run_coverage(scn).metrics
-    reach = reachable_fraction(scn)
-    return {"kind": kind, "arg": arg, "rules": rules, "name": scn.name, "reach": reach, **m}
+    return {"kind": kind, "arg": arg, "rules": rules, "name": scn.name, **m}
 
 
 def ok(r: dict) -> bool:
-    return bool(r["complete"]) and r["coverage_fraction"] >= 0.99 * r["reach"]
+    """Complete, and at least 99 % of what robots of this size could see at all is seen."""
+    return bool(r["complete"]) and r["coverage_reachable"] >= 0.99
 
 
 def log(msg: str) -> None:
@@ -125,18 +124,18 @@ def main() -> None:
         print()
     if fam:
         print(
-            "| family | rules | cases | failing (coverage < 0.99 x reachable or incomplete) | "
-            "worst coverage / reachable | median ratio | worst case |"
+            "| family | rules | cases | failing (coverage_reachable < 0.99 or incomplete) | "
+            "worst coverage_reachable | median ratio | worst case |"
         )
         print("|---|---|---|---|---|---|---|")
         for f in fam:
             for ru in rules:
                 rs = [r for r in results if r["kind"] == f and r["rules"] == ru]
                 fails = [r for r in rs if not ok(r)]
-                worst = min(rs, key=lambda r: r["coverage_fraction"] / r["reach"])
+                worst = min(rs, key=lambda r: r["coverage_reachable"])
                 print(
                     f"| {f} | {ru} | {len(rs)} | {len(fails)} | "
-                    f"{worst['coverage_fraction'] / worst['reach']:.4f} | "
+                    f"{worst['coverage_reachable']:.4f} | "
                     f"{float(np.median([r['ratio'] for r in rs])):.3f} | {worst['name']} |"
                 )
         if a.failures:
@@ -145,7 +144,8 @@ def main() -> None:
                 if r["kind"] in FAMILIES and not ok(r):
                     print(
                         f"- {r['name']} ({r['rules']}): coverage {r['coverage_fraction']:.4f}, "
-                        f"reachable {r['reach']:.4f}, complete {r['complete']}, robots {r['robots']}"
+                        f"of the reachable {r['coverage_reachable']:.4f}, complete {r['complete']}, "
+                        f"robots {r['robots']}"
                     )
 
 

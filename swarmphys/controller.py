@@ -189,6 +189,7 @@ class Controller:
         release: Point | None = None,
         hand: int = 0,
         max_steps: int | None = None,
+        give_up: float | None = None,
     ) -> DriveResult:
         """Drive one robot toward target, sliding along the walls it touches; stop at a robot
         contact, on arrival, when its last link to the `keep` points is about to break, or when
@@ -210,12 +211,14 @@ class Controller:
         w.set_driven(rid, True)
         w.drain_touches()
         limit = max_steps or self._step_budget(start, target) * (3 if hand else 1)
+        far = self.give_up if give_up is None else give_up
         speed = self.robot.max_speed(w.dt)
         status = "stuck"
         touched = stalled = rounded = following = False
         best, since, stall_d, turned = math.inf, 0, math.inf, 0.0
         normal: tuple[float, float] | None = None
         first: Point | None = None  # where it first touched a wall
+        anchor: Point | None = None  # a robot (or keep slot) it is linked to
         path = [start]
         for _ in range(limit):
             p = w.position(rid)
@@ -242,10 +245,9 @@ class Controller:
             w.set_velocity(rid, *v)
             cut = w.velocity(rid)  # what the walls and bodies it touches let it do this step
             nxt = (p[0] + cut[0] * w.dt, p[1] + cut[1] * w.dt)
-            if keep and not any(
-                w.line_of_sight(nxt, q) and math.dist(nxt, q) < self.visibility for q in keep
-            ):
-                status = "sight"  # the last link is about to break
+            anchor = self._linked(rid, nxt, anchor, keep)
+            if keep and anchor is None:
+                status = "sight"  # its last link is about to break
                 break
             press = w.pressed(rid)
             blocked = math.hypot(*cut) < 0.05 * math.hypot(*v)
@@ -265,10 +267,13 @@ class Controller:
                 break
             if hits:
                 touched, first = True, first or w.position(rid)
+            if touched and w.squeezed(rid):
+                w.move_back(rid, p)  # a neck narrower than the robot: back off, do not squeeze in
+                break
             moved = math.dist(w.position(rid), p)
             if following:
                 since = since + 1 if moved < 0.02 * R else 0
-                if since > 15 or dist > stall_d + self.give_up:
+                if since > 15 or dist > stall_d + far:
                     break  # wedged, or the wall leads away from the goal
                 continue
             if dist < best - 0.05 * R:
@@ -295,18 +300,50 @@ class Controller:
             status, math.dist(start, w.position(rid)), walls, touched, stalled, rounded, tuple(path)
         )
 
+    def _linked(self, rid: int, p: Point, anchor: Point | None, keep: list[Point]) -> Point | None:
+        """A keep slot or another robot that would still see a robot at p (the one it saw last
+        if it still does); None when no link would hold."""
+
+        def holds(q: Point) -> bool:
+            return math.dist(p, q) < self.visibility and self.world.line_of_sight(p, q)
+
+        if anchor is not None and holds(anchor):
+            return anchor
+        for q in keep:
+            if holds(q):
+                return q
+        w = self.world
+        for o in sorted(w.robots_within(p, self.visibility)):
+            if o != rid and holds(w.position(o)):
+                return w.position(o)
+        return None
+
     def retrace(self, rid: int, path: tuple[Point, ...]) -> bool:
-        """Drive back to a recorded path's first point: straight if nothing is in the way, else
-        along the path (odometry); True if it got there."""
-        if self.move_all({rid: path[0]})[rid]:
-            return True
-        for wp in reversed(path[:-1]):
+        """Drive back along a recorded path (odometry) to its first point, cutting straight to
+        the earliest way point no wall stands between; True if it got there."""
+        w = self.world
+        k = len(path) - 1
+        while k > 0:
+            here = w.position(rid)
+            k = next((j for j in range(k) if w.clear_path(rid, here, path[j])), k - 1)
             if (
-                not self.move_all({rid: wp})[rid]
-                and math.dist(self.world.position(rid), wp) > self.robot.radius
+                not self.move_all({rid: path[k]})[rid]
+                and math.dist(w.position(rid), path[k]) > self.robot.radius
             ):
                 return False
         return True
+
+    def drive_round(self, rid: int, target: Point) -> bool:
+        """Drive rid to target, following the walls that hold it there one way round, then (back
+        where it started) the other; True if it got there."""
+        start = self.world.position(rid)
+        for hand in (1, -1):
+            res = self.wall_drive(rid, target, [], hand=hand, give_up=self.visibility)
+            if res.status == "arrived":
+                return True
+            self.retrace(rid, res.path)
+            self.move_all({rid: start})
+        return False
 
     def move_all(
         self, targets: Mapping[int, Point], release: Mapping[int, Point] | None = None

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -23,8 +24,10 @@ from .scenario import CoverageParams, Point, RobotSpec, Scenario, validate
 
 __all__ = [
     "corridor",
+    "furnished",
     "furnished_room",
     "office",
+    "pillars_fit",
     "single_file_robots",
     "spike_room",
     "t_junction",
@@ -154,15 +157,53 @@ def _square(cx: float, cy: float, size: float) -> Polygon:
     return box(cx - size / 2, cy - size / 2, cx + size / 2, cy + size / 2)
 
 
+Pillar = tuple[float, float, float]  # centre x, centre y, side
+
+
+def pillars_fit(w: float, h: float, pillars: Sequence[Pillar], fit: float, keep_clear: Point) -> bool:
+    """Every gap a pillar leaves to a wall or to another pillar is closed or at least `fit`, the
+    pillars lie in the w x h room, and none comes within `fit` of a 1 x 1 square at keep_clear
+    (the base station)."""
+    squares = [_square(*p) for p in pillars]
+    base = box(keep_clear[0] - 0.5, keep_clear[1] - 0.5, keep_clear[0] + 0.5, keep_clear[1] + 0.5)
+    for k, ((cx, cy, s), q) in enumerate(zip(pillars, squares, strict=True)):
+        edges = (cx - s / 2, cy - s / 2, w - cx - s / 2, h - cy - s / 2)
+        if any(e < -1e-9 for e in edges) or any(1e-9 < e < fit for e in edges):
+            return False
+        if q.distance(base) < fit or any(q.distance(o) < fit for o in squares[:k]):
+            return False
+    return True
+
+
+def furnished(
+    w: float,
+    h: float,
+    pillars: Sequence[Pillar],
+    radius: float = 0.2,
+    visibility: float = 4.0,
+    **coverage: Any,
+) -> Scenario:
+    """A w x h room with square pillars (centre, side) and the base station in its middle."""
+    return _scenario(
+        f"furnished-{w:.1f}x{h:.1f}",
+        box(0.0, 0.0, w, h),
+        (w / 2, h / 2),
+        radius,
+        visibility,
+        obstacles=[_square(*p) for p in pillars],
+        description=f"a {w:.1f} x {h:.1f} room with {len(pillars)} pillars near walls and corners",
+        **coverage,
+    )
+
+
 def furnished_room(seed: int, radius: float = 0.2, visibility: float = 4.0, **coverage: Any) -> Scenario:
     """A room 10-20 x 8-16 with 1-3 square pillars 0.5-2 wide, each against a wall, near a wall or
     in a corner; every gap between a pillar and a wall or another pillar is either closed or
     at least 1.1 robot diameters (a robot fits through)."""
     rng = np.random.default_rng([seed, _FURNISHED])
     w, h = float(rng.uniform(10, 20)), float(rng.uniform(8, 16))
-    base = (w / 2, h / 2)
     fit = 2.2 * radius  # narrowest gap a robot passes with a little room
-    pillars: list[Polygon] = []
+    pillars: list[Pillar] = []
     for _ in range(int(rng.integers(1, 4))):
         for _attempt in range(20):
             s = float(rng.uniform(0.5, 2.0))
@@ -170,8 +211,7 @@ def furnished_room(seed: int, radius: float = 0.2, visibility: float = 4.0, **co
             def gap() -> float:
                 return 0.0 if rng.random() < 0.3 else float(rng.uniform(fit, 4.0 * fit))
 
-            mode = rng.integers(3)
-            if mode == 0:  # a corner
+            if rng.integers(3) == 0:  # a corner
                 gx, gy = gap(), gap()
                 cx = gx + s / 2 if rng.random() < 0.5 else w - gx - s / 2
                 cy = gy + s / 2 if rng.random() < 0.5 else h - gy - s / 2
@@ -183,28 +223,11 @@ def furnished_room(seed: int, radius: float = 0.2, visibility: float = 4.0, **co
                 else:
                     cy = float(rng.uniform(s / 2, h - s / 2))
                     cx = g + s / 2 if rng.random() < 0.5 else w - g - s / 2
-            p = _square(cx, cy, s)
-            if p.distance(box(base[0] - 0.5, base[1] - 0.5, base[0] + 0.5, base[1] + 0.5)) < fit:
-                continue
-            if any(p.distance(q) < fit for q in pillars):
-                continue
-            edges = (cx - s / 2, cy - s / 2, w - cx - s / 2, h - cy - s / 2)
-            if any(1e-9 < e < fit for e in edges):
-                continue
-            pillars.append(p)
-            break
-    room = box(0.0, 0.0, w, h)
-    inside = [p.intersection(room) for p in pillars]
-    return _scenario(
-        f"furnished-{seed}",
-        room,
-        base,
-        radius,
-        visibility,
-        obstacles=inside,
-        description=f"a {w:.1f} x {h:.1f} room with {len(inside)} pillars near walls and corners",
-        **coverage,
-    )
+            if pillars_fit(w, h, [*pillars, (cx, cy, s)], fit, (w / 2, h / 2)):
+                pillars.append((cx, cy, s))
+                break
+    scn = furnished(w, h, pillars, radius, visibility, **coverage)
+    return replace(scn, name=f"furnished-{seed}")
 
 
 def spike_room(seed: int, radius: float = 0.1, visibility: float = 2.5, **coverage: Any) -> Scenario:

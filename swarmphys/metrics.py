@@ -14,7 +14,6 @@ import numpy as np
 import shapely
 from scipy.spatial import cKDTree
 from shapely.geometry import MultiPolygon, Polygon
-from shapely.geometry import Point as ShPoint
 from shapely.ops import unary_union
 
 from .scenario import Scenario
@@ -36,7 +35,6 @@ __all__ = [
     "n_mc",
     "n_mc_rect",
     "no_overlaps",
-    "reachable_fraction",
     "rectangle_dims",
     "sample_grid",
     "uncovered_points",
@@ -234,19 +232,6 @@ def coverage_fraction(scn: Scenario, positions: Any, resolution: float | None = 
     MAX_SAMPLES=250k cells).
     """
     return coverage_report(scn, positions, resolution).fraction
-
-
-def reachable_fraction(scn: Scenario) -> float:
-    """Upper bound on the coverage any deployment from the first base station can reach: the share
-    of free space within R + r_v of where a robot centre can get to (the part of free space shrunk
-    by R that holds the base, so pockets behind gaps narrower than a robot do not count)."""
-    free = free_space(scn)
-    R = scn.robot.radius
-    shrunk = free.buffer(-R)
-    base = ShPoint(scn.base_stations[0])
-    parts = [p for p in getattr(shrunk, "geoms", [shrunk]) if p.distance(base) < 1e-9]
-    reach = unary_union([p.buffer(R + scn.robot.visibility) for p in parts]).intersection(free)
-    return min(1.0, reach.area / free.area)
 
 
 def uncovered_points(scn: Scenario, positions: Any, resolution: float | None = None) -> np.ndarray:

@@ -181,17 +181,20 @@ class Simulation:
             res.travelled >= 4.0 * self.scn.robot.radius,
             tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors),
             res.stalled,
-            self._others(driver, exp.keep) if exp.follow else 0,
+            self._seen(driver, None if from_base else driver_slot) if exp.follow else (),
         )
-        accepted = self.planner.accepts(outcome, exp.item)
+        accepted = self.planner.accepts(outcome, exp)
         if not accepted:
             self.planner.reject(exp.item, outcome)
             self.rejected += 1
-            self._go_back(driver, driver_slot, from_base, res.path)
-            self.timers.physics += time.perf_counter() - t0
-            self.moving = set()
-            return False
-        self.planner.close(exp.item)
+            if self._go_back(driver, driver_slot, from_base, res.path, stay=bool(exp.follow)):
+                self.timers.physics += time.perf_counter() - t0
+                self.moving = set()
+                return False
+            # a wall follower that cannot find its way back but still sees the network stays
+            # where it is, as a new slot, and the push refills the slot it left
+        else:
+            self.planner.close(exp.item)
         new_slot = self.planner.new_slot()
         self._assign(new_slot, driver)
         changed = [new_slot]
@@ -210,21 +213,31 @@ class Simulation:
             self.planner.record_walls(new_slot, outcome.wall_touches)
         return True
 
-    def _others(self, rid: int, keep: tuple[int, ...]) -> int:
-        """Robots rid sees besides those standing in the `keep` slots (its camera, at the end of a drive)."""
-        mine = {self.robot_at[k] for k in keep}
-        return sum(1 for o in self.camera.neighbours(rid) if o not in mine and o in self.slot_of)
+    def _seen(self, rid: int, left: int | None = None) -> tuple[int, ...]:
+        """Slots whose robots rid sees (its camera, at the end of a drive), and the slot `left`
+        that rid left if it sees that place (the push refills it)."""
+        out = [self.slot_of[o] for o in self.camera.neighbours(rid) if o in self.slot_of and o != rid]
+        if left is not None and left not in out:
+            p, q = self.world.position(rid), self.slot_pos[left]
+            if math.dist(p, q) < self.scn.robot.visibility and self.world.line_of_sight(p, q):
+                out.append(left)
+        return tuple(out)
 
-    def _go_back(self, driver: int, slot: int, from_base: bool, path: tuple = ()) -> None:
+    def _go_back(self, driver: int, slot: int, from_base: bool, path: tuple = (), stay: bool = False) -> bool:
+        """The rejected driver returns to its slot (or into its base station); False when it
+        could not and stays where it is (`stay`, and it sees a robot of the network)."""
         if from_base:  # it goes back into its base station (the base robot stands there)
             self.world.remove_robot(driver)
             self.deployed -= 1
-            return
+            return True
         if len(path) > 2:  # it went along walls: back the way it came
             self.controller.retrace(driver, path)
         if not self.controller.move_all({driver: self.slot_pos[slot]})[driver]:
+            if stay and self._seen(driver, slot):
+                return False
             self._assign(slot, driver)  # blocked on the way back: the slot is where it stopped
             self._observe([slot])
+        return True
 
     def _push(self, path: tuple[int, ...]) -> list[int]:
         """Every robot on the path moves one slot forward; a new robot leaves the base (8.1.4).
@@ -241,6 +254,8 @@ class Simulation:
         headings = {r: self.world.angle(self.robot_at[d]) for r, d in zip(movers, dest, strict=True)}
         self.moving = set(movers)
         arrived = self.controller.move_all(targets, release={newcomer: self.bases[base]})
+        if self.planner.rules == "swarmphys":  # a mover a wall corner holds goes round it
+            arrived |= {r: self.controller.drive_round(r, targets[r]) for r, ok in arrived.items() if not ok}
         stale = []
         for r, d in zip(movers, dest, strict=True):
             self.robot_at[d], self.slot_of[r] = r, d

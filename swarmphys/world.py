@@ -315,6 +315,28 @@ class World:
                 out.append(h.shape.robot_id)
         return out
 
+    def clear_path(self, rid: int, a: Point, b: Point) -> bool:
+        """Could robot rid's disc sweep straight from a to b without touching a wall or a body?"""
+        flt = next(iter(self._bodies[rid].shapes)).filter
+        return self.space.segment_query_first(a, b, self._sweep_radius, flt) is None
+
+    def squeezed(self, rid: int, margin: float = 0.05) -> bool:
+        """Does rid touch walls on opposite sides (normals more than 120 deg apart)? Then it is in
+        a neck about a diameter wide, which the slop lets a body enter but not leave."""
+        p = self._bodies[rid].position
+        ns = [
+            self._away(h.shape, p)
+            for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY)
+        ]
+        return any(a[0] * b[0] + a[1] * b[1] < -0.5 for k, a in enumerate(ns) for b in ns[k + 1 :])
+
+    def move_back(self, rid: int, p: Point) -> None:
+        """Put driven robot rid back where it stood a step ago (it backs off what it ran into)."""
+        body = self._bodies[rid]
+        body.position = p
+        body.velocity = (0.0, 0.0)
+        self.space.reindex_shapes_for_body(body)
+
     def wall_normal(self, rid: int, margin: float = 0.05) -> tuple[float, float] | None:
         """Unit vector away from the walls rid touches (within margin * R of contact), the sum of
         the normals at each touched segment's nearest point; None when it touches none (what a

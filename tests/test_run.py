@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from swarmphys import load_scenario, run_coverage
-from swarmphys.metrics import all_inside, min_pair_gap, reachable_fraction, wall_distances
+from swarmphys.metrics import all_inside, free_space, min_pair_gap, wall_distances
 from swarmphys.scenario import CoverageParams, RobotSpec, Scenario, validate
 from swarmphys.state import state_dict, write_state
 
@@ -172,5 +172,22 @@ def test_random_rooms_with_pillars_are_covered(w, h, pillars, seed) -> None:
     m = result.metrics
     assert m["complete"], m["incomplete_reason"]
     # pillars may seal a pocket off: judge coverage on what the base can reach
-    assert m["coverage_fraction"] >= 0.99 * reachable_fraction(scn)
+    assert m["coverage_fraction"] >= 0.99 * _reachable_fraction(scn)
     _assert_physical(result)
+
+
+def _reachable_fraction(scn) -> float:
+    """Share of free space connected to the base station through gaps a robot fits through."""
+    from shapely.geometry import Point
+
+    free = free_space(scn).buffer(-scn.robot.radius)
+    parts = getattr(free, "geoms", [free])
+    reach = [p for p in parts if p.distance(Point(scn.base_stations[0])) < 1e-9]
+    return min(
+        1.0,
+        sum(
+            p.buffer(scn.robot.radius + scn.robot.visibility).intersection(free_space(scn)).area
+            for p in reach
+        )
+        / free_space(scn).area,
+    )

@@ -82,7 +82,7 @@ class Outcome:
     room: bool  # the body left its start by at least two diameters (room for a new robot, 7.4)
     wall_touches: tuple[float, ...] = ()  # touch-sensor bearings (driver frame) that hit a wall
     stalled: bool = False  # (a second chance) a wall held the drive short of its goal
-    others: int = 0  # (a second chance) robots it sees at the end besides those in the `keep` slots
+    seen: tuple[int, ...] = ()  # (a second chance) slots it sees at the end (robots; the place it left)
 
 
 class CoveragePlanner:
@@ -400,7 +400,7 @@ class CoveragePlanner:
         were); on its second chance +1 (follow the wall on as it deflected the robot), then -1."""
         return self._hand.get(item, 0)
 
-    def accepts(self, outcome: Outcome, item: Item | None = None) -> bool:
+    def accepts(self, outcome: Outcome, exp: Expansion | None = None) -> bool:
         """Does the drive's end become a new slot? (thesis: wherever the body stopped, if there is
         room, 7.4; swarmphys: only a drive that neither a wall nor a robot stopped, or a second
         chance that ends where no robot but its own links sees it: the frontier of coverage)."""
@@ -408,15 +408,20 @@ class CoveragePlanner:
             return False
         if self.rules == "thesis":
             return True
-        if item is None or item not in self._hand:
+        if exp is None or exp.item not in self._hand:
             return outcome.status in ("arrived", "sight")
-        # A second chance followed the wall. It ends at its goal (it went round the obstacle) or
-        # where its last link is about to break while it could still move on (the wall goes on
-        # beyond the reach of the links). If no other robot sees it there, nobody else covers the
-        # place either (sight and coverage share r_v and walls), so free space lies uncovered
-        # just beyond it: a robot is needed. Seen by another robot, the place is covered: no
-        # robot, so open rooms keep having no rows of wall robots.
-        return outcome.status in ("arrived", "sight") and outcome.others == 0
+        # A second chance slid along and followed walls, and went on while any robot of the
+        # network still saw it. It stopped where that last link was about to break: no robot
+        # sees that place (sight and coverage share r_v and walls), so free space just beyond
+        # it is covered by nobody: a robot is needed there. Or it reached its goal (it went
+        # round the obstacle): a robot there if no robot but those it was sent from sees it.
+        # Anywhere else it saw some robot all the time, and so was in covered space: no robot,
+        # which keeps open rooms free of rows of wall robots.
+        if not outcome.seen:
+            return False  # it would be cut off from the network
+        if outcome.status == "sight":
+            return True
+        return outcome.status == "arrived" and set(outcome.seen) <= set(exp.keep)
 
     def close(self, item: Item) -> None:
         """A tried item stays closed for good (the termination guarantee)."""

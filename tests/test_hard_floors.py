@@ -1,0 +1,117 @@
+"""Coverage that does not stop short (issue 8): corridors narrower than r_v, a T-junction with a
+room behind a door, acute spikes, furnished rooms with pillars near walls and corners."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Polygon, box
+
+from swarmphys import floors, run_coverage
+from swarmphys.metrics import free_space
+from tests.test_run import _assert_physical
+
+R, RV = 0.1, 2.5  # the corridors of issue 8's table
+
+
+def _covered(scn, at_least: float = 0.99) -> dict:
+    result = run_coverage(scn)
+    m = result.metrics
+    assert m["complete"], m["incomplete_reason"]
+    assert m["connected"]
+    assert m["coverage_fraction"] >= at_least, m["coverage_fraction"]
+    _assert_physical(result)
+    return m
+
+
+@pytest.mark.parametrize("width", [0.6, 1.0, 1.5])
+def test_corridor_narrower_than_rv_is_covered_by_about_a_single_file(width: float) -> None:
+    """Issue 8's table: 40 long, base at one end; the old rules stopped after 1-2 robots."""
+    scn = floors.corridor(width, 40.0, R, RV)
+    assert free_space(scn).area == pytest.approx(40.0 * width)
+    m = _covered(scn)
+    single_file = math.ceil(40.0 / (0.97 * RV)) + 1  # a robot every 0.97 r_v, and the base: 18
+    assert m["robots"] <= 1.3 * single_file
+
+
+def test_t_junction_and_a_room_behind_a_three_diameter_door_are_covered() -> None:
+    scn = floors.t_junction(width=1.0, door=6 * R, radius=R, visibility=RV)
+    free = free_space(scn)
+    # the floor is what it says: corridors 1.0 wide (< r_v), a side corridor off the middle,
+    # and an 8 x 6 room reached only through a door 0.6 wide in a wall 0.2 thick
+    assert free.area == pytest.approx(24.0 + 10.0 + 0.6 * 0.2 + 48.0)
+    door = box(11.7, 11.0, 12.3, 11.2)
+    assert free.intersection(door).area == pytest.approx(door.area)
+    assert free.intersection(box(11.0, 11.0, 11.69, 11.2)).area == pytest.approx(0.0, abs=1e-9)
+    _covered(scn)
+
+
+def _tip_angles(poly: Polygon) -> list[float]:
+    """Interior angles (deg) of a simple polygon at its convex vertices."""
+    pts = list(poly.exterior.coords)[:-1]
+    area2 = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1], strict=True))
+    sign = 1.0 if area2 > 0 else -1.0
+    out = []
+    for k, (bx, by) in enumerate(pts):
+        ax, ay = pts[k - 1]
+        cx, cy = pts[(k + 1) % len(pts)]
+        cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx)
+        if cross * sign > 0:  # a convex vertex
+            u, v = (ax - bx, ay - by), (cx - bx, cy - by)
+            cos = (u[0] * v[0] + u[1] * v[1]) / (math.hypot(*u) * math.hypot(*v))
+            out.append(math.degrees(math.acos(max(-1.0, min(1.0, cos)))))
+    return out
+
+
+def test_acute_spike_room_is_covered_into_its_tips() -> None:
+    scn = floors.spike_room(8)  # 0.973 under the rules before issue 8
+    tips = [a for a in _tip_angles(Polygon(scn.boundary)) if a < 89.0]
+    assert len(tips) >= 1 and max(tips) < 30.0  # acute spikes only (the room corners are 90)
+    _covered(scn, 0.995)
+
+
+@settings(max_examples=int(os.environ.get("SWARMPHYS_EXAMPLES", "4")), deadline=None)
+@given(
+    w=st.floats(10, 20),
+    h=st.floats(8, 16),
+    pillars=st.lists(
+        st.tuples(
+            st.sampled_from(["corner", "wall"]),
+            st.integers(0, 3),  # which corner / which wall
+            st.floats(0.0, 1.0),  # where along the wall
+            st.floats(0.5, 2.0),  # side
+            st.one_of(st.just(0.0), st.floats(0.44, 1.76)),  # gap to the wall: closed or >= 1.1 diameters
+            st.one_of(st.just(0.0), st.floats(0.44, 1.76)),  # (corners) gap to the other wall
+        ),
+        min_size=1,
+        max_size=3,
+    ),
+    seed=st.integers(0, 1000),
+)
+def test_random_rooms_with_pillars_near_walls_and_corners_are_covered(w, h, pillars, seed) -> None:
+    """Pockets between a pillar and a wall or a corner, entered through gaps a robot fits through
+    (R = 0.2, r_v = 4, as in issue 8). `benchmarks/hard_floors.py` runs 300 of them."""
+    placed = []
+    for where, k, t, s, g1, g2 in pillars:
+        if where == "corner":
+            cx = g1 + s / 2 if k in (0, 3) else w - g1 - s / 2
+            cy = g2 + s / 2 if k in (0, 1) else h - g2 - s / 2
+        elif k in (0, 2):  # south or north wall
+            cx = s / 2 + t * (w - s)
+            cy = g1 + s / 2 if k == 0 else h - g1 - s / 2
+        else:  # east or west wall
+            cx = g1 + s / 2 if k == 3 else w - g1 - s / 2
+            cy = s / 2 + t * (h - s)
+        placed.append((cx, cy, s))
+    assume(floors.pillars_fit(w, h, placed, 0.44, (w / 2, h / 2)))
+    scn = floors.furnished(w, h, placed, 0.2, 4.0, seed=seed)
+    m = run_coverage(scn).metrics
+    assert m["complete"], m["incomplete_reason"]
+    assert m["connected"]
+    # every gap is closed or lets a robot through, so everything is reachable: judged on it
+    assert m["unreachable_area"] == pytest.approx(0.0, abs=0.05 * free_space(scn).area)
+    assert m["coverage_reachable"] >= 0.99
