@@ -70,16 +70,17 @@ def main() -> None:
     folders = [a.maps / n for n in a.names] if a.names else sorted(p for p in a.maps.iterdir() if p.is_dir())
     jobs = [(find_yaml(f), r, a.max_robots, a.max_cycles) for f in folders for r in a.rules.split(",")]
     print(
-        "| map | R | r_v | rules | robots | area bound | ratio | coverage | complete | cycles "
-        "| wall s | vertices | why incomplete |"
+        "| map | R | r_v | rules | robots | area bound | ratio | coverage | of the reachable | unreached m^2 "
+        "| complete | cycles | wall s | vertices | why incomplete |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     with ProcessPoolExecutor(a.jobs) as ex:
         for row in ex.map(one, jobs):
             m, scn = row["m"], row["scn"]
             print(
                 f"| {row['name']} | {scn.robot.radius:g} | {scn.robot.visibility:g} | {row['rules']} | "
                 f"{m['robots']} | {m['bound_area']} | {m['ratio']:.3f} | {m['coverage_fraction']:.4f} | "
+                f"{m['coverage_reachable']:.4f} | {m['unreached_area']:.1f} | "
                 f"{'yes' if m['complete'] else 'NO'} | {m['steps']} | {m['wall_time_s']:.1f} | "
                 f"{row['report'].vertices} | {m['incomplete_reason']} |",
                 flush=True,

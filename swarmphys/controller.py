@@ -199,23 +199,27 @@ class Controller:
         otherwise the robot follows that wall, a bug algorithm (after Bug2, Lumelsky and
         Stepanov 1987): once the wall has turned away by CONVEX_TURN (it `rounded` a corner of
         the obstacle) and the robot is closer to its goal than where it stalled, it heads for the
-        goal again; it gives up when the wall leads it GIVE_UP r_v farther away, or when it is
-        wedged. hand +1 follows on in the direction the wall deflected it (counter-clockwise
-        round the obstacle when it hit head-on), -1 the other way. A real robot does this with
-        its ring of touch sensors and odometry; no map is involved. The path is recorded so
-        that a rejected drive can be retraced (`retrace`).
+        goal again. When the wall leads it GIVE_UP r_v farther from its goal than where it
+        stalled, or it is wedged, it follows the wall the other way round, back past where it
+        stalled, and gives up there too. hand +1 starts in the direction the wall deflected it
+        (counter-clockwise round the obstacle when it hit head-on), -1 the other way. A real
+        robot does this with its ring of touch sensors and odometry; no map is involved. The
+        `keep` links only say where it came from: it goes on while any robot (or keep slot)
+        still sees it. It backs off a neck narrower than itself. The path is recorded so that
+        a rejected drive can be retraced (`retrace`).
         """
         w = self.world
         R = self.robot.radius
         start = w.position(rid)
         w.set_driven(rid, True)
         w.drain_touches()
-        limit = max_steps or self._step_budget(start, target) * (3 if hand else 1)
+        limit = max_steps or self._step_budget(start, target) * (6 if hand else 1)
         far = self.give_up if give_up is None else give_up
         speed = self.robot.max_speed(w.dt)
         status = "stuck"
         touched = stalled = rounded = following = False
         best, since, stall_d, turned = math.inf, 0, math.inf, 0.0
+        turns, armed = 1, True  # once the other way round, from where it gave up
         normal: tuple[float, float] | None = None
         first: Point | None = None  # where it first touched a wall
         anchor: Point | None = None  # a robot (or keep slot) it is linked to
@@ -273,8 +277,11 @@ class Controller:
             moved = math.dist(w.position(rid), p)
             if following:
                 since = since + 1 if moved < 0.02 * R else 0
-                if since > 15 or dist > stall_d + far:
-                    break  # wedged, or the wall leads away from the goal
+                armed = armed or dist < stall_d + R  # (back) near where it stalled
+                if since > 15 or (armed and dist > stall_d + far):
+                    if turns == 0:
+                        break  # wedged, or the wall leads away from the goal, both ways round
+                    turns, hand, since, turned, armed = turns - 1, -hand, 0, 0.0, False  # the other way
                 continue
             if dist < best - 0.05 * R:
                 best, since = dist, 0
@@ -334,15 +341,12 @@ class Controller:
         return True
 
     def drive_round(self, rid: int, target: Point) -> bool:
-        """Drive rid to target, following the walls that hold it there one way round, then (back
-        where it started) the other; True if it got there."""
-        start = self.world.position(rid)
-        for hand in (1, -1):
-            res = self.wall_drive(rid, target, [], hand=hand, give_up=self.visibility)
-            if res.status == "arrived":
-                return True
-            self.retrace(rid, res.path)
-            self.move_all({rid: start})
+        """Drive rid to target, following the walls that hold it there (both ways round); back
+        where it started if it does not get there. True if it got there."""
+        res = self.wall_drive(rid, target, [], hand=1, give_up=self.visibility)
+        if res.status == "arrived":
+            return True
+        self.retrace(rid, res.path)
         return False
 
     def move_all(

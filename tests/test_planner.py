@@ -259,18 +259,18 @@ def test_coverage_terminates_and_never_repeats_an_item(rules, size):
     else:
         pytest.fail("coverage did not terminate within 500 cycles")
     assert len(tried) > 0
-    # An item is tried at most four times (CoveragePlanner.reject): a fence side whose first
+    # An item is tried at most three times (CoveragePlanner.reject): a fence side whose first
     # driver had no room is retried once from its other end, and (swarmphys) an item a wall
-    # stopped gets a second chance following the wall one way, then the other; never twice by
-    # the same driver in the same way.
+    # stopped gets one second chance following the wall; never twice by the same driver in the
+    # same way.
     assert len(tried) == len(set(tried))
     items = [item for item, _, _ in tried]
-    assert all(items.count(i) <= 4 for i in set(items))
+    assert all(items.count(i) <= 3 for i in set(items))
     first_drives = [item for item, _, follow in tried if follow == 0]
     assert all(first_drives.count(i) <= 2 for i in set(first_drives))
     assert all(isinstance(i, EdgeItem) for i in set(first_drives) if first_drives.count(i) == 2)
     hands = [(item, follow) for item, _, follow in tried if follow]
-    assert len(hands) == len(set(hands)) and all(f in (1, -1) for _, f in hands)
+    assert len(hands) == len(set(hands)) and all(f == 1 for _, f in hands)
     if rules == "thesis":
         assert not hands  # the thesis rules close an item at once
     tried = items

@@ -119,7 +119,7 @@ def _lone_planner(rules: str = "swarmphys") -> CoveragePlanner:
     return p
 
 
-def test_an_item_a_wall_stopped_comes_back_following_the_wall_each_way_then_closes() -> None:
+def test_an_item_a_wall_stopped_comes_back_once_following_the_wall_then_closes() -> None:
     p = _lone_planner()
     first = [p.next_expansion() for _ in range(4)]
     assert all(e is not None and e.follow == 0 for e in first)
@@ -130,10 +130,7 @@ def test_an_item_a_wall_stopped_comes_back_following_the_wall_each_way_then_clos
     assert probe not in p.closed
     again = p.next_expansion()  # nothing else is open: the second chance
     assert again is not None and again.item == probe and again.follow == 1
-    p.reject(probe, Outcome("stuck", True, stalled=True))  # the wall held it again
-    last = p.next_expansion()
-    assert last is not None and last.item == probe and last.follow == -1
-    p.reject(probe, Outcome("stuck", True, stalled=True))
+    p.reject(probe, Outcome("stuck", True, stalled=True))  # the wall held it both ways round
     assert probe in p.closed
     assert p.next_expansion() is None and p.open_items() == 0
 

@@ -5,7 +5,8 @@ path one slot forward, so slots persist while the robots in them change; what a 
 learned (which of its sides were tried and found blocked) is handed from the robot that
 leaves it to the one that arrives. That hand-over is what makes termination certain: a side
 tried once stays closed, so every cycle either adds a slot or closes an item for good (a fence
-side blocked at once may first be retried from its other end: at most two tries per side).
+side blocked at once may first be retried from its other end, and under the swarmphys rules an
+item a wall stopped gets one second chance, a wall-following drive: at most three tries).
 
 Incremental by default: only slots whose neighbourhood changed are re-examined, hop labels
 are repaired locally and open fence sides wait in a priority queue, so the work per placed
@@ -108,7 +109,7 @@ class CoveragePlanner:
         self._queued: set[Item] = set()
         self._gap_dirty: set[int] = set()
         self._alt: dict[EdgeItem, int] = {}  # fence sides retried from their other end
-        self._hand: dict[Item, int] = {}  # items on their second chance -> wall-following hand
+        self._hand: dict[Item, int] = {}  # items given their second chance -> wall-following hand
         self._later: list[tuple[float, int, Item]] = []  # second chances, nearest a base first
         self._stranded: dict[int, set[Item]] = {}  # driver slot cut off from every base -> items
         self._seq = itertools.count()
@@ -397,7 +398,8 @@ class CoveragePlanner:
 
     def _follow_hand(self, item: Item) -> int:
         """0 for an item's first drives (stopped at the first wall contact, as the rules always
-        were); on its second chance +1 (follow the wall on as it deflected the robot), then -1."""
+        were); +1 on its second chance (follow the wall on as it deflected the robot, then the
+        other way round)."""
         return self._hand.get(item, 0)
 
     def accepts(self, outcome: Outcome, exp: Expansion | None = None) -> bool:
@@ -432,8 +434,8 @@ class CoveragePlanner:
         whose first driver had no room at all is tried once more from its other end (a wall end
         right beside one robot need not block the other), and an item whose drive a wall
         stopped gets a second chance once nothing else is open: a drive that follows the wall
-        one way, then, if the wall held it again, the other way (`_second_chance`). So an item
-        costs at most four drives. The thesis rules close the item at once."""
+        one way round, then the other (`_second_chance`). So an item costs at most three
+        drives. The thesis rules close the item at once."""
         if self.rules == "thesis":
             self.closed.add(item)
             return
@@ -445,8 +447,8 @@ class CoveragePlanner:
                 self._alt[item] = other
                 self._push(item)
                 return
-        if (hand == 0 and outcome.status == "wall") or (hand == 1 and outcome.stalled):
-            self._hand[item] = -1 if hand else 1
+        if hand == 0 and outcome.status == "wall":
+            self._hand[item] = 1
             self._push_later(item)
             return
         self.closed.add(item)
