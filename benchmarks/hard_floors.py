@@ -21,6 +21,7 @@ from swarmphys import floors, run_coverage
 from swarmphys.scenario import CoverageParams, RobotSpec, Scenario, validate
 
 WIDTHS = (0.6, 1.0, 1.5, 1.8, 2.0)
+MAX_ROBOTS, MAX_CYCLES = 1500, 6000  # a run that would go on for hours ends incomplete instead
 FAMILIES = ("furnished", "spikes", "pillars")
 SECTIONS = ("corridors", "named", *FAMILIES)
 
@@ -71,7 +72,7 @@ def one(job: tuple[str, object, str]) -> dict:
         scn = named(rules)[int(arg)]  # type: ignore[call-overload]
     else:
         scn = BUILDERS[kind](int(arg), rules=rules)  # type: ignore[call-overload]
-    m = run_coverage(scn).metrics
+    m = run_coverage(scn.with_overrides(max_robots=MAX_ROBOTS), max_cycles=MAX_CYCLES).metrics
     return {"kind": kind, "arg": arg, "rules": rules, "name": scn.name, **m}
 
 
