@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import networkx as nx
 import pytest
 
 from swarmphys.algorithms.coverage import CoveragePlanner, EdgeItem, GapItem, Outcome
@@ -17,7 +18,7 @@ from swarmphys.algorithms.placement import (
     edge_drive_swarmphys,
     edge_drive_thesis,
 )
-from swarmphys.algorithms.rips import fence_sides
+from swarmphys.algorithms.rips import fence_sides, uncovered_sides
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.controller import Controller
 from swarmphys.scenario import CoverageParams, RobotSpec, Scenario
@@ -366,6 +367,35 @@ def test_drive_stopped_by_a_wall_is_parked_clear_of_it(radius):
     assert 10 * radius - w.position(1)[0] >= 0.9 * radius
 
 
+@pytest.mark.parametrize("radius", [0.025, 0.25, 2.5])
+@pytest.mark.parametrize("heading, sensor", [(0.0, 0), (math.pi / 2, 6), (-3 * math.pi / 4, 3)])
+def test_drive_into_a_wall_it_already_touches_stops_at_once(radius, heading, sensor):
+    """A robot resting against a wall and driven into it feels the press (no new contact
+    begins): status "wall" with the sensor facing east (heading 0 -> 0, 90 deg -> 6, -135 deg
+    -> 3, counted by hand), before a single physics step."""
+    w = World([((10 * radius, -5 * radius), (10 * radius, 5 * radius))], radius)
+    disc = DiscRobot(radius)
+    w.add_robot(1, *disc.build((0.0, 0.0), heading))
+    ctl = Controller(w, disc, 40 * radius)
+    first = ctl.test_drive(1, (20 * radius, 0.0), [])
+    assert first.status == "wall" and first.wall_sensors == (sensor,)
+    steps = w.steps
+    res = ctl.test_drive(1, (20 * radius, 0.0), [])  # straight into the wall again
+    assert (res.status, res.wall_sensors) == ("wall", (sensor,))
+    assert w.steps == steps  # no physics step was needed
+    assert res.travelled < 0.05 * radius
+
+
+def test_drive_into_a_robot_it_already_touches_stops_at_once():
+    radius = 0.25
+    w = World([], radius)
+    disc = DiscRobot(radius)
+    w.add_robot(1, *disc.build((0.0, 0.0), 0.0))
+    w.add_robot(2, *disc.build((1.96 * radius, 0.0), 0.0))  # in contact, east of it
+    res = Controller(w, disc, 40 * radius).test_drive(1, (20 * radius, 0.0), [])
+    assert (res.status, res.wall_sensors, w.steps) == ("robot", (), 0)
+
+
 def test_thesis_coverage_keeps_robots_out_of_walls():
     from swarmphys.simulation import run_coverage
 
@@ -377,7 +407,14 @@ def test_thesis_coverage_keeps_robots_out_of_walls():
 
 def test_items_cut_off_from_the_base_wait_and_come_back():
     """A fence side whose robots no base can reach is neither tried nor forgotten: it waits
-    (stranded: the run would end incomplete) and is offered again once the link returns."""
+    (stranded: the run would end incomplete) and is offered again once the link returns.
+
+    Hand count for a file 1-2-3-4 (spacing 1, range 1.5, no triangles), link 1-2 cut:
+    both sides of 2-3 and 3-4 (4 edge items); gap probes every 45 deg, kept more than 80 deg
+    from a neighbour: the ends 2 and 4 (one neighbour, a 360 deg gap) get m = 2..6 (5 each),
+    the middle 3 (two 180 deg gaps) m = 2 in each (2). 16 stranded; the lone base probes its
+    8 directions. Relinked, everything is offered: 1-2's sides too, the base's gap from 2
+    (m = 2..6) and 2's two 180 deg gaps."""
     chain = {1: (0.0, 0.0), 2: (1.0, 0.0), 3: (2.0, 0.0), 4: (3.0, 0.0)}  # base 1, a file of robots
     full = bearings(chain, 1.5)
     p = CoveragePlanner("swarmphys")
@@ -390,17 +427,120 @@ def test_items_cut_off_from_the_base_wait_and_come_back():
     while (exp := p.next_expansion()) is not None:
         seen.append(exp.item)
         p.close(exp.item)
-    assert all(2 not in exp_item_slots(i) and 3 not in exp_item_slots(i) for i in seen)
-    far_sides = {EdgeItem(3, 4, 1), EdgeItem(3, 4, -1)}
-    assert p.stranded() >= 2
+    assert seen == [GapItem(1, -1, m) for m in range(8)]  # only the base, alone now
+    sides = {EdgeItem(a, a + 1, side) for a in (2, 3) for side in (1, -1)}
+    waiting = (
+        sides
+        | {GapItem(2, 3, m) for m in range(2, 7)}
+        | {GapItem(3, 2, 2), GapItem(3, 4, 2)}
+        | {GapItem(4, 3, m) for m in range(2, 7)}
+    )
+    assert p.stranded() == len(waiting) == 16
     p.observe({1: full[1], 2: full[2]})  # the link returns, seen only at its two ends
-    offered = set()
+    offered = []
     while (exp := p.next_expansion()) is not None:
-        offered.add(exp.item)
+        offered.append(exp.item)
         p.close(exp.item)
-    assert far_sides <= offered
+    assert len(offered) == len(set(offered))
+    assert set(offered) == (
+        (waiting - {GapItem(2, 3, m) for m in range(3, 7)})  # 2 has two neighbours again
+        | {EdgeItem(1, 2, 1), EdgeItem(1, 2, -1)}
+        | {GapItem(1, 2, m) for m in range(2, 7)}
+        | {GapItem(2, 1, 2)}
+    )
     assert p.stranded() == 0
 
 
-def exp_item_slots(item) -> set[int]:
-    return {item.a, item.b} if isinstance(item, EdgeItem) else {item.node}
+# -- the baseline planner (incremental=False) against the incremental one --------------------
+
+_MIRRORED = ("new_slot", "observe", "close", "reject", "record_walls")
+
+
+class _Mirror:
+    """The incremental planner, with every call that changes a planner's state repeated on a
+    baseline planner (which rebuilds hops, fence and queue from scratch in next_expansion)."""
+
+    def __init__(self, primary: CoveragePlanner, shadow: CoveragePlanner) -> None:
+        self.primary, self.shadow = primary, shadow
+
+    def __getattr__(self, name: str):
+        attr = getattr(self.primary, name)
+        if name not in _MIRRORED:
+            return attr
+
+        def both(*args, **kwargs):
+            out = attr(*args, **kwargs)
+            assert getattr(self.shadow, name)(*args, **kwargs) == out
+            return out
+
+        return both
+
+
+def _open_fence(p: CoveragePlanner, chosen) -> set[EdgeItem]:
+    """Fence sides the planner still holds for later (queued or waiting), plus the one it chose."""
+    held = [item for *_, item in p._heap] + [chosen.item]
+    held += [item for items in p._stranded.values() for item in items]
+    return {
+        i
+        for i in held
+        if isinstance(i, EdgeItem)
+        and i not in p.closed
+        and i.b in p.b[i.a]
+        and i.side in uncovered_sides(p.b, i.a, i.b)
+        and not p._is_obstacle(i.a, i.b, i.side)
+    }
+
+
+@pytest.mark.parametrize(
+    "floor, rules",
+    [
+        ("rect-25x20", "swarmphys"),
+        ("rect-25x20", "thesis"),
+        ("tests/floors/thin-walls.toml", "swarmphys"),
+        ("tests/floors/thin-walls.toml", "thesis"),
+        ("tests/floors/l-shape.toml", "swarmphys"),
+        ("sb", "swarmphys"),  # narrow passages: retries from the other end, gap probes
+    ],
+)
+def test_baseline_and_incremental_planner_agree_cycle_by_cycle(floor, rules, monkeypatch):
+    """Fed the same perceptions and outcomes, the baseline and the incremental planner hold the
+    same open fence sides and hop labels every cycle, and both equal the from-scratch oracle:
+    every uncovered side of Algorithm 3 (rips.fence_sides) not closed, and breadth-first hops.
+    (Which of several equally near sides each picks may differ: ties are broken in queue order.)"""
+    from swarmphys import load_scenario, simulation
+
+    def mirrored(*args, **kwargs) -> _Mirror:  # whatever Simulation passes
+        shadow = CoveragePlanner(*args, **kwargs)
+        shadow.incremental = False  # the baseline: everything recomputed each cycle
+        return _Mirror(CoveragePlanner(*args, **kwargs), shadow)
+
+    monkeypatch.setattr(simulation, "CoveragePlanner", mirrored)
+    sim = simulation.Simulation(load_scenario(floor, rules=rules))
+    inc, base = sim.planner.primary, sim.planner.shadow
+    cycles = fence_cycles = 0
+    while (exp := inc.next_expansion()) is not None:
+        other = base.next_expansion()
+        assert other is not None
+        fence = _open_fence(inc, exp)
+        assert fence == _open_fence(base, other)
+        oracle = {EdgeItem(*t) for t in fence_sides(inc.b) if not inc._is_obstacle(*t)}
+        assert fence == oracle - inc.closed
+        assert inc.hop == base.hop == nx.single_source_shortest_path_length(inc.graph(), min(inc.bases))
+        if isinstance(exp.item, EdgeItem) and isinstance(other.item, EdgeItem):
+            assert len(exp.path) == len(other.path)  # both take a nearest open side
+        fence_cycles += bool(fence)
+        sim.cycle(exp)
+        cycles += 1
+    assert base.next_expansion() is None  # the baseline finds nothing open either
+    assert cycles > 50 and fence_cycles > 25
+    assert sim.planner.stranded() == base.stranded() == 0
+
+
+@pytest.mark.parametrize("floor", ["rect-25x20", "tests/floors/l-shape.toml"])
+def test_baseline_run_completes_like_the_incremental_one(floor):
+    from swarmphys import load_scenario, run_coverage
+
+    scn = load_scenario(floor)
+    inc, base = run_coverage(scn).metrics, run_coverage(scn, incremental=False).metrics
+    assert base["complete"] and base["connected"] and base["coverage_fraction"] >= 0.99
+    assert base["robots"] == inc["robots"]  # ties go differently, the count does not (here)

@@ -172,3 +172,107 @@ def test_parked_robot_holds_off_a_driver_pushed_at_max_speed(R):
         w.step()
         closest = min(closest, math.dist(w.position(1), w.position(2)))
     assert closest >= 1.9 * R
+
+
+# -- touch events when sliding, at a corner, at rest; the pressed sensor ------------------------
+
+# (heading, sensor facing east, sensor facing south) for N_s = 8, sensor 0 on the heading and
+# indices counter-clockwise, sensor k centred at heading + k * 45 deg (counted by hand):
+# heading 0: east is 0 deg -> 0, south is -90 deg -> 6; heading 90 deg: east is -90 deg
+# relative -> 6, south -180 deg -> 4; heading 135 deg: east -135 deg -> 5, south -225 deg -> 3.
+HAND_SENSORS = [(0.0, 0, 6), (math.pi / 2, 6, 4), (3 * math.pi / 4, 5, 3)]
+
+
+def _corner_world(R: float, heading: float):
+    """An east wall (index 0) at x = 10 R and a south wall (index 1) at y = -20 R; one robot
+    at the origin, driven."""
+    walls = [((10 * R, -20 * R), (10 * R, 40 * R)), ((-40 * R, -20 * R), (10 * R, -20 * R))]
+    w = World(walls, R, touch_sensors=N_SENSORS)
+    w.add_robot(1, *DiscRobot(R).build((0.0, 0.0), heading))
+    w.set_driven(1, True)
+    return w
+
+
+def _drive(w: World, vx: float, vy: float, steps: int) -> list:
+    events = []
+    for _ in range(steps):
+        w.set_velocity(1, vx, vy)
+        w.step()
+        events += w.drain_touches()
+    return events
+
+
+@pytest.mark.parametrize("R", RADII)
+@pytest.mark.parametrize("heading, east, south", HAND_SENSORS)
+def test_touch_events_approach_rest_slide_and_corner(R, heading, east, south):
+    """One event per new contact (pymunk's begin): none while resting against the wall or
+    sliding along it, a second one when the slide reaches the corner's other wall."""
+    w = _corner_world(R, heading)
+    v = 0.5 * R / w.dt  # half a radius per step
+    events = _drive(w, v, 0.0, 40)  # 9 R to go: it arrives after about 18 steps
+    assert [(e.robot, e.kind, e.other, e.sensor) for e in events] == [(1, "wall", 0, east)]
+    x_touch = w.position(1)[0]
+    assert 10 * R - x_touch == pytest.approx(0.98 * R, abs=0.011 * R)  # stopped where it touched
+    assert _drive(w, 0.0, 0.0, 20) == []  # at rest against the wall, driven
+    assert _drive(w, v, v, 20) == []  # pushing into the wall while sliding north along it
+    assert w.position(1) == pytest.approx((x_touch, 10 * R), abs=1e-9 * R)  # 20 * 0.5 R north, x kept
+    assert _drive(w, -v, 0.0, 2) == []  # moving 1 R off the wall begins nothing ...
+    events = _drive(w, v, 0.0, 4)  # ... coming back to it is a new contact: one event
+    assert [(e.kind, e.other, e.sensor) for e in events] == [("wall", 0, east)]
+    events = _drive(w, v, -v, 80)  # slide south along the east wall into the corner (29 R away)
+    assert [(e.kind, e.other, e.sensor) for e in events] == [("wall", 1, south)]
+    x, y = w.position(1)
+    assert x == pytest.approx(x_touch, abs=1e-9 * R)
+    assert y + 20 * R == pytest.approx(0.98 * R, abs=0.011 * R)
+    assert _drive(w, v, -v, 20) == []  # wedged in the corner: no new contact ...
+    assert w.position(1) == pytest.approx((x, y), abs=1e-9 * R)  # ... and no motion
+    w.set_driven(1, False)  # parked (STATIC) against both walls
+    for _ in range(20):
+        w.step()
+    assert w.drain_touches() == []
+    assert sorted((t.other, t.sensor) for t in w.touching_walls(1)) == [(0, east), (1, south)]
+
+
+@pytest.mark.parametrize("R", RADII)
+@pytest.mark.parametrize("heading, east, south", HAND_SENSORS)
+def test_pressed_sensor_faces_the_wall_pushed_on(R, heading, east, south):
+    """A robot touching a wall and pushing on it reports the sensor facing that wall as pressed
+    (the contact began earlier, so no touch event fires): when the wall cuts the command at once,
+    and when the swept query cuts a command that would carry it into the wall."""
+    w = _corner_world(R, heading)
+    v = 0.5 * R / w.dt
+    events = _drive(w, v, 0.0, 40)  # now touching the east wall
+    assert len(events) == 1
+    w.set_velocity(1, v, 0.0)  # straight into it: cut to nothing
+    assert w.velocity(1) == pytest.approx((0.0, 0.0), abs=1e-12)
+    assert w.pressed(1) == w.pressed(1) is not None
+    p = w.pressed(1)
+    assert (p.robot, p.kind, p.other, p.sensor) == (1, "wall", 0, east)
+    w.set_velocity(1, v, v)  # into it and along it: slides north, the east sensor pressed
+    assert w.velocity(1) == pytest.approx((0.0, v))
+    assert (w.pressed(1).other, w.pressed(1).sensor) == (0, east)
+    w.set_velocity(1, -v, 0.0)  # away from it: nothing pressed
+    assert w.pressed(1) is None and w.velocity(1) == pytest.approx((-v, 0.0))
+    # 1.5 R above the south wall: a step of 2 R south would enter it; the swept query cuts it
+    w2 = _corner_world(R, heading)
+    w2.set_driven(1, False)
+    w2.remove_robot(1)
+    w2.add_robot(1, *DiscRobot(R).build((0.0, -18.5 * R), heading))
+    w2.set_driven(1, True)
+    w2.set_velocity(1, 0.0, -2 * R / w2.dt)
+    p = w2.pressed(1)
+    assert p is not None and (p.kind, p.other, p.sensor) == ("wall", 1, south)
+    assert w2.velocity(1)[1] * w2.dt == pytest.approx(-(1.5 - 0.98) * R, rel=1e-6)
+
+
+def test_pressed_against_a_parked_robot_names_it():
+    """Pushing on a robot it already touches: the pressed sensor faces that robot."""
+    R = 0.25
+    w = World([], R, touch_sensors=N_SENSORS)
+    w.add_robot(1, *DiscRobot(R).build((0.0, 0.0), math.pi / 2))
+    w.add_robot(5, *DiscRobot(R).build((0.0, -1.96 * R), 0.0))  # just south of it, in contact
+    w.set_driven(1, True)
+    w.set_velocity(1, 0.0, -1.0)
+    p = w.pressed(1)
+    assert (p.kind, p.other, p.sensor) == ("robot", 5, 4)  # south is 180 deg from heading 90 deg
+    assert w.velocity(1) == pytest.approx((0.0, 0.0), abs=1e-12)
