@@ -309,6 +309,12 @@ def run_coverage(
     return _result(sim, complete, reason, wall)
 
 
+def _linked_to_a_base(g: nx.Graph[int], bases: set[int]) -> bool:
+    """Every robot can reach a base station through links: no piece of the network is split off
+    (with several base stations, their networks may merge or stay apart)."""
+    return g.number_of_nodes() > 0 and all(not bases.isdisjoint(c) for c in nx.connected_components(g))
+
+
 def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> CoverageResult:
     scn = sim.scn
     ids = sim.placed_robots()
@@ -339,9 +345,7 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "free_area": round(bounds["free_area"], 4),
         "physics_steps": sim.world.steps,
         "drives_rejected": sim.rejected,
-        "connected": bool(len(robots) > 0 and nx.is_connected(g))
-        if len(scn.base_stations) == 1
-        else nx.number_connected_components(g) <= len(scn.base_stations),
+        "connected": _linked_to_a_base(g, sim.base_robots),
         "min_pair_gap": round(float(metrics.min_pair_gap(pos, scn.robot.radius)), 6),
         "min_wall_clearance": round(float(metrics.min_wall_clearance(scn, pos)), 6),
         "planner_time_s": round(sim.timers.planner, 4),
