@@ -155,3 +155,64 @@ def test_test_command_fails_on_a_broken_file(
         assert proc.returncode != 0
         assert stages[-1] == stage, proc.stderr  # it stopped at the stage that found the mistake
         assert "pytest" not in stages
+
+
+LEAKY_TESTS = """
+import os, random
+from pathlib import Path
+
+import numpy as np
+
+
+def test_env():
+    os.environ["SWARMPHYS_LEAK"] = "1"
+
+
+def test_numpy_global():
+    np.random.seed(3)
+
+
+def test_random_global():
+    random.random()
+
+
+def test_file_in_repository():
+    Path("leak.txt").write_text("x")
+
+
+def test_clean(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("SWARMPHYS_FINE", "1")
+    np.random.default_rng(0).random()
+    (tmp_path / "fine.txt").write_text("x")
+
+
+def test_chdir(tmp_path):  # last: the folders of the others are the repository's
+    os.chdir(tmp_path)
+"""
+
+
+def test_leak_guard_fails_tests_that_leak_state(tmp_path: Path) -> None:
+    """tests/conftest.py fails each test that changes cwd, env, a global RNG or the repository."""
+    (tmp_path / "tests").mkdir()
+    shutil.copy(ROOT / "tests" / "conftest.py", tmp_path / "tests" / "conftest.py")
+    (tmp_path / "tests" / "test_leaky.py").write_text(LEAKY_TESTS)
+    env = dict(os.environ, COLUMNS="1000")  # summary lines in full
+    cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rE", "tests"]
+    proc = _run(cmd, tmp_path, env)
+    errors = {
+        line.split("::")[1].split()[0]: line
+        for line in proc.stdout.splitlines()
+        if line.startswith("ERROR tests/test_leaky.py::")
+    }
+    assert sorted(errors) == [
+        "test_chdir",
+        "test_env",
+        "test_file_in_repository",
+        "test_numpy_global",
+        "test_random_global",
+    ], proc.stdout
+    assert "6 passed, 5 errors" in proc.stdout
+    assert "working directory changed" in errors["test_chdir"]
+    assert "SWARMPHYS_LEAK" in errors["test_env"]
+    assert "leak.txt" in errors["test_file_in_repository"]

@@ -13,8 +13,6 @@ from PIL import Image
 
 from swarmphys.cli import main
 
-os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-
 
 def test_run_default_complete_writes_state(tmp_path: Path, capsys) -> None:
     state = tmp_path / "s.json"

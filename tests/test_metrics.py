@@ -239,7 +239,11 @@ def _brute_force_seen(scn: Scenario, samples: np.ndarray, robots: np.ndarray) ->
     seen = np.zeros(len(samples), dtype=bool)
     for p in robots:
         near = np.flatnonzero(np.hypot(*(samples - p).T) < scn.robot.visibility)
-        lines = shapely.linestrings(np.stack([samples[near], np.broadcast_to(p, (len(near), 2))], axis=1))
+        ends = np.stack([samples[near], np.broadcast_to(p, (len(near), 2))], axis=1)
+        # building lines from finite points divides nothing, yet after some earlier tests (order
+        # dependent) numpy reports a divide-by-zero floating-point flag here: not ours to judge
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lines = shapely.linestrings(ends)
         seen[near[~shapely.intersects(walls, lines)]] = True
     return seen
 
