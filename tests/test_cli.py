@@ -49,12 +49,17 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
         (["--out", "run.avi"], ".avi"),
         (["--out", "nowhere/run.mp4"], "does not exist"),
         (["--state", "."], "is a folder"),
+        (["--every", "0"], "--every must be >= 1"),
+        (["--fps", "0"], "--fps > 0"),
+        (["--max-robots", "0"], "coverage.max_robots: must be at least 1, got 0"),
+        (["--seed", "-1"], "coverage.seed: must be at least 0, got -1"),
     ],
 )
 def test_bad_options_exit_2(tmp_path: Path, capsys, monkeypatch, args, needle) -> None:
     monkeypatch.chdir(tmp_path)
     assert main(["run", "--quiet", *args]) == 2
-    assert needle in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
 
 
@@ -131,3 +136,19 @@ def test_bad_cli_options_are_one_line_and_exit_2(capsys, argv, needle) -> None:
 def test_help_returns_0(capsys) -> None:
     assert main(["run", "--help"]) == 0
     assert "--visibility" in capsys.readouterr().out
+
+
+def test_bad_option_in_a_process_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    """The real process, not just main()'s return value: one line on stderr, status 2, no output."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "swarmphys", "run", "--radius", "x", "--state", "s.json"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.splitlines() == [
+        "swarmphys: error: swarmphys run: argument --radius: invalid float value: 'x'"
+        " (see `swarmphys run --help`)"
+    ]
+    assert proc.stdout == "" and list(tmp_path.iterdir()) == []

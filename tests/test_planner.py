@@ -506,7 +506,9 @@ def test_baseline_and_incremental_planner_agree_cycle_by_cycle(floor, rules, mon
     """Fed the same perceptions and outcomes, the baseline and the incremental planner hold the
     same open fence sides and hop labels every cycle, and both equal the from-scratch oracle:
     every uncovered side of Algorithm 3 (rips.fence_sides) not closed, and breadth-first hops.
-    (Which of several equally near sides each picks may differ: ties are broken in queue order.)"""
+    (Which item each picks may differ: ties are broken in queue order, and once the incremental
+    planner has queued gap probes it takes them in hop order among fence sides, while the
+    baseline re-queues probes only when no fence side is open.)"""
     from swarmphys import load_scenario, simulation
 
     def mirrored(*args, **kwargs) -> _Mirror:  # whatever Simulation passes

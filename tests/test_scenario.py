@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 import textwrap
 from dataclasses import replace
 from pathlib import Path
@@ -11,11 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:  # run from anywhere without an install
-    sys.path.insert(0, str(ROOT))
-
-from swarmphys.scenario import (  # noqa: E402
+from swarmphys.scenario import (
     DEFAULT_SCENARIO,
     RobotSpec,
     Scenario,
@@ -25,6 +20,7 @@ from swarmphys.scenario import (  # noqa: E402
     validate,
 )
 
+ROOT = Path(__file__).resolve().parents[1]
 FLOORS = sorted((ROOT / "tests" / "floors").glob("*.toml"))
 
 GOOD = """

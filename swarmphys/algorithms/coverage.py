@@ -355,8 +355,10 @@ class CoveragePlanner:
 
     def next_expansion(self) -> Expansion | None:
         """The open fence side nearest a base station in hops (ties: first found); when no fence
-        side is open, the lone-direction probes of angular gaps (F0); None when nothing is
-        open: coverage is complete by the algorithm's own verdict (see `stranded`)."""
+        side is open, the lone-direction probes of angular gaps (F0) are queued, and from then on
+        probes and fence sides come in hop order (a fence side first at equal hops; the baseline
+        re-queues probes only when no fence side is open); None when nothing is open: coverage is
+        complete by the algorithm's own verdict (see `stranded`)."""
         self.cycle += 1
         if not self.incremental:
             self._full_recompute()

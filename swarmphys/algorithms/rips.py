@@ -50,11 +50,12 @@ def rips_complex(adj: Mapping[int, Iterable[int]]) -> RipsComplex:
     """computeRipsComplex (Algorithm 2): vertices, neighbour pairs and neighbour triples."""
     nbrs = {i: set(ns) for i, ns in adj.items()}
     edges = {(min(i, j), max(i, j)) for i, ns in nbrs.items() for j in ns}
-    tris = set()
+    tris: set[tuple[int, int, int]] = set()
     for i, j in edges:
         for k in nbrs[i] & nbrs[j]:
-            tris.add(tuple(sorted((i, j, k))))
-    return RipsComplex(frozenset(nbrs), frozenset(edges), frozenset(tris))  # type: ignore[arg-type]
+            a, b, c = sorted((i, j, k))
+            tris.add((a, b, c))
+    return RipsComplex(frozenset(nbrs), frozenset(edges), frozenset(tris))
 
 
 def side_of(b: Bearings, i: int, j: int, k: int) -> int:
