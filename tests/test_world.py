@@ -245,9 +245,8 @@ def test_pressed_sensor_faces_the_wall_pushed_on(R, heading, east, south):
     assert len(events) == 1
     w.set_velocity(1, v, 0.0)  # straight into it: cut to nothing
     assert w.velocity(1) == pytest.approx((0.0, 0.0), abs=1e-12)
-    assert w.pressed(1) == w.pressed(1) is not None
     p = w.pressed(1)
-    assert (p.robot, p.kind, p.other, p.sensor) == (1, "wall", 0, east)
+    assert p is not None and (p.robot, p.kind, p.other, p.sensor) == (1, "wall", 0, east)
     w.set_velocity(1, v, v)  # into it and along it: slides north, the east sensor pressed
     assert w.velocity(1) == pytest.approx((0.0, v))
     assert (w.pressed(1).other, w.pressed(1).sensor) == (0, east)
