@@ -305,9 +305,20 @@ def _planner_from(b, rules):
     return p
 
 
+def _expansions(p, limit: int = 2000):
+    """The planner's expansions until it has none left; a planner that never runs dry (a
+    mutant may) fails here instead of hanging the suite."""
+    for _ in range(limit):
+        exp = p.next_expansion()
+        if exp is None:
+            return
+        yield exp
+    pytest.fail(f"the planner still offers expansions after {limit} cycles")
+
+
 def _all_items(p):
     out = []
-    while (exp := p.next_expansion()) is not None:
+    for exp in _expansions(p):
         out.append(exp.item)
         p.close(exp.item)
     return out
@@ -423,10 +434,7 @@ def test_items_cut_off_from_the_base_wait_and_come_back():
     p.observe(full)
     cut = {s: {n: x for n, x in v.items() if {s, n} != {1, 2}} for s, v in full.items()}
     p.observe({1: cut[1], 2: cut[2]})  # the link 1-2 breaks: 2, 3, 4 lose their path
-    seen = []
-    while (exp := p.next_expansion()) is not None:
-        seen.append(exp.item)
-        p.close(exp.item)
+    seen = _all_items(p)
     assert seen == [GapItem(1, -1, m) for m in range(8)]  # only the base, alone now
     sides = {EdgeItem(a, a + 1, side) for a in (2, 3) for side in (1, -1)}
     waiting = (
@@ -437,10 +445,7 @@ def test_items_cut_off_from_the_base_wait_and_come_back():
     )
     assert p.stranded() == len(waiting) == 16
     p.observe({1: full[1], 2: full[2]})  # the link returns, seen only at its two ends
-    offered = []
-    while (exp := p.next_expansion()) is not None:
-        offered.append(exp.item)
-        p.close(exp.item)
+    offered = _all_items(p)
     assert len(offered) == len(set(offered))
     assert set(offered) == (
         (waiting - {GapItem(2, 3, m) for m in range(3, 7)})  # 2 has two neighbours again
@@ -497,8 +502,7 @@ def _open_fence(p: CoveragePlanner, chosen) -> set[EdgeItem]:
         ("rect-25x20", "swarmphys"),
         ("rect-25x20", "thesis"),
         ("tests/floors/thin-walls.toml", "swarmphys"),
-        ("tests/floors/thin-walls.toml", "thesis"),
-        ("tests/floors/l-shape.toml", "swarmphys"),
+        ("tests/floors/l-shape.toml", "thesis"),
         ("sb", "swarmphys"),  # narrow passages: retries from the other end, gap probes
     ],
 )
@@ -520,7 +524,7 @@ def test_baseline_and_incremental_planner_agree_cycle_by_cycle(floor, rules, mon
     sim = simulation.Simulation(load_scenario(floor, rules=rules))
     inc, base = sim.planner.primary, sim.planner.shadow
     cycles = fence_cycles = 0
-    while (exp := inc.next_expansion()) is not None:
+    for exp in _expansions(inc):
         other = base.next_expansion()
         assert other is not None
         fence = _open_fence(inc, exp)

@@ -250,8 +250,12 @@ def _covered_then_cut(scn: Scenario, cut) -> tuple[dict, dict, list[set[int]], s
     """Cover `scn`, then remove every robot whose position satisfies `cut`; the metrics before
     and after, the components after (by hand) and the base robots."""
     sim = Simulation(scn)
-    while (exp := sim.planner.next_expansion()) is not None:
+    for _ in range(2000):  # a bound, so a planner that never runs dry fails instead of hanging
+        if (exp := sim.planner.next_expansion()) is None:
+            break
         sim.cycle(exp)
+    else:
+        pytest.fail("coverage still running after 2000 cycles")
     before = _result(sim, True, "", 0.0).metrics
     for slot, rid in list(sim.robot_at.items()):
         if rid not in sim.base_robots and cut(*sim.world.position(rid)):
