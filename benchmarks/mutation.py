@@ -150,18 +150,23 @@ def _run_known(
     return killed, ", ".join(failed[:4]) + (f" (+{len(failed) - 4} more)" if len(failed) > 4 else ""), took
 
 
-STATUSES = ("killed", "timeout", "survived", "no tests", "suspicious", "segfault", "skipped")
+STATUSES = ("killed", "timeout", "survived", "no tests", "suspicious", "segfault", "skipped", "not checked")
 
 
-def _mutmut(tests_from: str | None, max_children: int, survivors: Path | None) -> None:
-    """Run mutmut in a copy; one row per mutated file: mutants by status and the score."""
+def _mutmut(tests_from: str | None, max_children: int, survivors: Path | None, workdir: Path | None) -> None:
+    """Run mutmut in a copy; one row per mutated file: mutants by status and the score.
+
+    With `workdir` the copy is made there (or, when it already holds one, mutmut resumes in it,
+    re-running only what it has not finished) and kept."""
     with tempfile.TemporaryDirectory(prefix="mutmut-") as tmp:
-        dst = Path(tmp)
-        _copy_tree(dst, tests_from)
+        dst = workdir or Path(tmp)
+        if not (dst / "pyproject.toml").exists():
+            dst.mkdir(parents=True, exist_ok=True)
+            _copy_tree(dst, tests_from)
         mutmut = str(ROOT / ".venv" / "bin" / "mutmut")
         env = dict(os.environ, SDL_VIDEODRIVER="dummy")
         t0 = time.perf_counter()
-        with open(dst / "mutmut.log", "w") as log:  # its progress spinner, kept out of the table
+        with open(dst / "mutmut.log", "a") as log:  # its progress spinner, kept out of the table
             cmd = [mutmut, "run", "--max-children", str(max_children)]
             proc = subprocess.run(cmd, cwd=dst, env=env, stdout=log)
         if proc.returncode != 0:
@@ -217,6 +222,7 @@ def main() -> int:
     ap.add_argument("--tests-from", help="take tests/ from this commit (e.g. b76f82d)")
     ap.add_argument("--max-children", type=int, default=1, help="mutmut worker processes (default 1)")
     ap.add_argument("--survivors", type=Path, help="write the names of surviving mutmut mutants here")
+    ap.add_argument("--workdir", type=Path, help="copy (or resume) in this folder and keep it")
     ap.add_argument("--known", action="store_true", help="issue 10's named mutants instead of mutmut's")
     ap.add_argument("--only", help="--known: comma-separated names: " + ",".join(m.name for m in MUTANTS))
     ap.add_argument("--all", action="store_true", help="--known: run every test, list every failing one")
@@ -225,7 +231,7 @@ def main() -> int:
     if a.known:
         _known(a.tests_from, a.only, a.all, a.pytest_args)
     else:
-        _mutmut(a.tests_from, a.max_children, a.survivors)
+        _mutmut(a.tests_from, a.max_children, a.survivors, a.workdir)
     return 0
 
 
