@@ -1,14 +1,20 @@
 """swarmphys: bearing-only robot-swarm coverage on a 2D rigid-body physics engine (pymunk).
 
 Entry points: :func:`run` (scenario in, result out, optional video/state), :func:`load_scenario`,
-:func:`run_coverage` (the run loop on a validated Scenario), :func:`render_png`.
+:func:`run_coverage` (the run loop on a validated Scenario), :func:`render_png`, :func:`sweep`
+(a grid of runs on Dask, a pandas DataFrame out; imported on first use, it brings pandas and dask).
 """
+
+from typing import TYPE_CHECKING, Any
 
 from .api import render_png, run
 from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
 from .state import state_dict, write_state
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .sweeps.runner import sweep
 
 __all__ = [
     "CoverageResult",
@@ -21,6 +27,16 @@ __all__ = [
     "run",
     "run_coverage",
     "state_dict",
+    "sweep",
     "write_state",
 ]
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> Any:
+    """`swarmphys.sweep` without importing pandas and dask for every other use of the package."""
+    if name == "sweep":
+        from .sweeps.runner import sweep
+
+        return sweep
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,20 +14,17 @@ import argparse
 import os
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
 from .scenario import DEFAULT_SCENARIO, ScenarioError, bundled_scenarios, load_scenario
+from .subcommand import BadInput, Subcommand
 from .summary import summary_line
+from .sweeps.command import SWEEP
 
 __all__ = ["SUBCOMMANDS", "BadInput", "Subcommand", "main", "writable"]
 
 VIDEO_EXTS = (".mp4", ".gif")
-
-
-class BadInput(Exception):
-    """Bad command-line input: reported as one line, exit status 2."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -35,16 +32,6 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         raise BadInput(f"{self.prog}: {message} (see `{self.prog} --help`)")
-
-
-@dataclass(frozen=True)
-class Subcommand:
-    """One `swarmphys NAME ...` command: its arguments and the handler that returns the exit status."""
-
-    name: str
-    help: str
-    add_arguments: Callable[[argparse.ArgumentParser], None]
-    handler: Callable[[argparse.Namespace], int]
 
 
 def _run_arguments(run: argparse.ArgumentParser) -> None:
@@ -144,6 +131,7 @@ SUBCOMMANDS: tuple[Subcommand, ...] = (
         "run", "run coverage on a scenario and write a video and a state file", _run_arguments, _cmd_run
     ),
     Subcommand("scenarios", "list the bundled scenarios", lambda p: None, _cmd_scenarios),
+    SWEEP,
 )
 
 
