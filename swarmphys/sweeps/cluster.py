@@ -32,16 +32,16 @@ def default_workers() -> int:
 
 
 @contextlib.contextmanager
-def connect(
-    scheduler: str | None = None, workers: int | None = None, timeout: float = 20.0
-) -> Iterator[tuple[Client, str]]:
+def connect(scheduler: str | None = None, workers: int | None = None) -> Iterator[tuple[Client, str]]:
     """A client on `scheduler` (an address such as tcp://host:8786), or on a new LocalCluster of
-    `workers` single-threaded processes; yields (client, a description for the user)."""
+    `workers` single-threaded processes; yields (client, a description for the user).
+
+    How long to try an unreachable scheduler is Dask's `distributed.comm.timeouts.connect`."""
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
         try:
-            client = Client(scheduler, timeout=timeout)
+            client = Client(scheduler)
         except (OSError, TimeoutError) as exc:
             raise ClusterError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
         with client:

@@ -140,8 +140,7 @@ def heatmap_figure(
     means = [cell_means(_select(df, f), spec.column) for f in panels]
     lo, hi = _range(means, spec)
     fig, axes = _panels(plt, len(panels), (5.2, 4.2))
-    colour = plt.get_cmap(spec.cmap).copy()
-    colour.set_bad("#bbbbbb")
+    colour = plt.get_cmap(spec.cmap).with_extremes(bad="#bbbbbb")
     mesh = None
     annotate = len(xs) * len(ys) <= 144
     for ax, facet, m in zip(axes, panels, means, strict=True):

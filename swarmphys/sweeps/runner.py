@@ -26,7 +26,7 @@ from ..scenario import DEFAULT_SCENARIO, Scenario, load_scenario
 from ..state import write_atomic
 from .cluster import connect, total_threads
 from .grid import Cell, Grid, build_grid
-from .table import ResultsTable, read_results
+from .table import ResultsTable, finished_runs, read_results
 from .task import RunOutput, RunSpec, run_spec
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -295,36 +295,38 @@ def execute(
     plots: bool = True,
     progress: bool = True,
 ) -> pd.DataFrame:
-    """Run what the plan's table does not hold yet, then read the table and draw the plots."""
-    write_atomic(plan.out / MANIFEST, json.dumps(_manifest(plan), indent=1) + "\n")
+    """Run what the plan's table does not hold yet, then read the table and draw the plots.
+
+    The cluster is reached before anything is written, so an unreachable scheduler leaves DIR as
+    it was."""
     cells = plan.grid.cells()
-    table = ResultsTable(plan.out / RESULTS, plan.grid.names)
-    try:
-        table.open()
-    except ValueError as exc:
-        raise SweepError(f"--resume: {exc}") from None
-    try:
-        done = set(table.run_ids)
-        todo = [c for c in cells if c.run_id not in done]
-        kept = len(cells) - len(todo)
-        if todo:
+    results = plan.out / RESULTS
+    done = set(finished_runs(results))
+    todo = [c for c in cells if c.run_id not in done]
+    kept = len(cells) - len(todo)
+    if todo:
+        with connect(scheduler, workers) as (client, where):
+            write_atomic(plan.out / MANIFEST, json.dumps(_manifest(plan), indent=1) + "\n")
+            table = ResultsTable(results, plan.grid.names)
+            try:
+                table.open()
+            except ValueError as exc:
+                raise SweepError(f"--resume: {exc}") from None
             bar = _Bar(len(cells), kept, progress)
+            if progress:
+                bar.bar.write(f"sweep: {len(todo)} runs to do ({kept} already done) on {where}")
 
             def on_done(output: RunOutput) -> None:
                 _write_outputs(plan.out, output)
                 table.append(output.row)
 
             try:
-                with connect(scheduler, workers) as (client, where):
-                    if progress:
-                        bar.bar.write(f"sweep: {len(todo)} runs to do ({kept} already done) on {where}")
-                    _run_on(client, plan.specs(todo), on_done, bar)
+                _run_on(client, plan.specs(todo), on_done, bar)
             finally:
                 bar.close()
-    finally:
-        table.close()
+                table.close()
     text = [p.name for p, _ in plan.grid.params if p.kind is str]
-    df = read_results(plan.out / RESULTS, text)
+    df = read_results(results, text)
     order = {c.run_id: i for i, c in enumerate(cells)}
     df = df.iloc[sorted(range(len(df)), key=lambda i: order.get(df["run_id"].iat[i], len(order)))]
     df = df.reset_index(drop=True)

@@ -23,7 +23,7 @@ from typing import Any
 
 import pandas as pd
 
-__all__ = ["LEADING", "TRAILING", "ResultsTable", "read_results"]
+__all__ = ["LEADING", "TRAILING", "ResultsTable", "finished_runs", "read_results"]
 
 # Columns in the order a reader expects them (formats.md "Sweep results"); the swept parameters go
 # between `visibility` and `seed`, every other metric a run reports after TRAILING.
@@ -48,8 +48,10 @@ TRAILING = (
     "wall_time_s",
     "error",
     "run_id",
+    "worker",
+    "video",
 )
-_CORE = frozenset(TRAILING) - {"unreachable_area", "hexagonality", "betti"}  # in every header
+_CORE = frozenset(TRAILING) - {"unreachable_area", "hexagonality", "betti", "worker", "video"}  # always
 
 
 def _cell(value: Any) -> str:
@@ -157,6 +159,20 @@ class ResultsTable:
         self.close()
 
 
+def finished_runs(path: str | os.PathLike[str]) -> list[str]:
+    """The run ids of the whole rows of a table (read only; a partial last line is not a row)."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    data = path.read_bytes()
+    whole = data[: data.rfind(b"\n") + 1].decode("utf-8")
+    rows = list(csv.reader(io.StringIO(whole)))
+    if not rows or "run_id" not in rows[0]:
+        return []
+    k = rows[0].index("run_id")
+    return [r[k] for r in rows[1:] if len(r) == len(rows[0])]
+
+
 def _typed(column: pd.Series) -> pd.Series:
     """A column read as text, typed by what it holds: integers (nullable), booleans (nullable),
     floats, or text. Empty cells (error rows, metrics a run did not produce) are missing values."""
@@ -176,7 +192,7 @@ def _typed(column: pd.Series) -> pd.Series:
 def read_results(path: str | os.PathLike[str], text_columns: Iterable[str] = ()) -> pd.DataFrame:
     """The table as a DataFrame with proper types: nullable integers and booleans (empty in error
     rows), floats, and text (`error`, `run_id`, the text parameters given, anything not a number)."""
-    keep_text = {"error", "run_id", *text_columns}
+    keep_text = {"error", "run_id", "worker", "video", *text_columns}
     df = pd.read_csv(path, dtype=str, keep_default_na=False)
     for c in df.columns:
         if c not in keep_text:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import os
+import socket
 import tempfile
 import time
 from collections.abc import Callable
@@ -25,7 +26,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+# Imported here, not in run_spec: a worker loads them when it unpickles its first RunSpec, so
+# the imports (half a second) never count against a run's time limit.
+from ..api import run
 from ..scenario import Scenario
+from ..state import state_dict
 from .grid import Param, Value, apply_overrides
 
 __all__ = ["RunOutput", "RunSpec", "RunTimeout", "row_of", "run_spec"]
@@ -77,12 +82,9 @@ def run_spec(spec: RunSpec) -> RunOutput:
     """Run one cell of the sweep and describe it as a row (never raises)."""
     start = time.perf_counter()
     row: dict[str, Any] = {p.name: v for p, v in spec.overrides}
-    row.update(seed=spec.seed, run_id=spec.run_id, error="")
+    row.update(seed=spec.seed, run_id=spec.run_id, error="", worker=f"{socket.gethostname()}:{os.getpid()}")
     check = _deadline(spec.timeout, start)
     try:
-        from ..api import run
-        from ..state import state_dict
-
         scn = apply_overrides(spec.scenario, [*spec.overrides, *_seed_override(spec)])
 
         def progress(_robots: int, _fence: int) -> None:
