@@ -24,7 +24,16 @@ from .. import metrics
 from ..scenario import Scenario
 from .grid import Grid, Value
 
-__all__ = ["HEATMAPS", "Heatmap", "cell_means", "facets", "heatmap_figure", "plot_sweep", "robots_figure"]
+__all__ = [
+    "HEATMAPS",
+    "Heatmap",
+    "cell_edges",
+    "cell_means",
+    "facets",
+    "heatmap_figure",
+    "plot_sweep",
+    "robots_figure",
+]
 
 
 @dataclass(frozen=True)
@@ -91,7 +100,7 @@ def cell_means(df: pd.DataFrame, column: str) -> pd.DataFrame:
     return g.groupby(["radius", "visibility"], sort=True).agg(mean=("v", "mean"), errors=("err", "sum"))
 
 
-def _edges(values: np.ndarray) -> np.ndarray:
+def cell_edges(values: np.ndarray) -> np.ndarray:
     """Cell edges around sorted centres: midpoints inside, half a gap beyond the ends."""
     if len(values) == 1:
         half = 0.1 * abs(values[0]) or 0.5
@@ -157,7 +166,9 @@ def heatmap_figure(
             rgb = colour((mean - lo) / (hi - lo)) if np.isfinite(mean) else (0.73, 0.73, 0.73)
             dark = 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2] < 0.5
             ax.text(r, v, text, ha="center", va="center", fontsize=7, color="white" if dark else "black")
-        mesh = ax.pcolormesh(_edges(xs), _edges(ys), np.ma.masked_invalid(z), cmap=colour, vmin=lo, vmax=hi)
+        mesh = ax.pcolormesh(
+            cell_edges(xs), cell_edges(ys), np.ma.masked_invalid(z), cmap=colour, vmin=lo, vmax=hi
+        )
         ax.set_xticks(xs, [f"{x:g}" for x in xs], rotation=45 if len(xs) > 6 else 0)
         ax.set_yticks(ys, [f"{y:g}" for y in ys])
         ax.set_xlabel("robot radius R")
@@ -165,8 +176,8 @@ def heatmap_figure(
         ax.set_title(_title(facet) or scenario_name, fontsize=9)
         if overlay is not None:
             overlay(ax)
-            ax.set_xlim(*_edges(xs)[[0, -1]])
-            ax.set_ylim(*_edges(ys)[[0, -1]])
+            ax.set_xlim(*cell_edges(xs)[[0, -1]])
+            ax.set_ylim(*cell_edges(ys)[[0, -1]])
     fig.suptitle(f"{scenario_name}: {spec.title}" if scenario_name else spec.title)
     if mesh is not None:
         fig.colorbar(mesh, ax=axes, shrink=0.85)
