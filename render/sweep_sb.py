@@ -33,11 +33,12 @@ COVERED = 0.99  # a run "covers" the floor when ground truth reaches this
 def passage_limits(ax: plt.Axes) -> None:
     """The thesis's 9.3 limit r_v + phi = w (phi = 2R) for each passage, and r_v = 2 phi."""
     r = np.linspace(0.0, 0.7, 50)
+    box = {"boxstyle": "round,pad=0.15", "fc": "black", "ec": "none", "alpha": 0.55}
     for w in PASSAGES:
         ax.plot(r, w - 2 * r, color="white", lw=1.3, ls="--")
-        ax.text(0.57, w - 2 * 0.57 + 0.05, f"r_v+φ={w:g}", color="white", fontsize=7, ha="right", va="bottom")
-    ax.plot(r, 4 * r, color="red", lw=1.3, ls=":")
-    ax.text(0.36, 4 * 0.36 + 0.1, "r_v = 2φ", color="red", fontsize=7, rotation=55)
+        ax.text(0.01, w - 0.02, f"r_v+φ = {w:g}", color="white", fontsize=7, va="top", bbox=box)
+    ax.plot(r, 4 * r, color="red", lw=1.5, ls=":")
+    ax.text(0.27, 1.1, "r_v = 2φ", color="#ff9090", fontsize=7, ha="right", va="bottom", bbox=box)
 
 
 def comparison(df, grid, out: Path) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from ..scenario import DEFAULT_SCENARIO
 from ..subcommand import BadInput, Subcommand
@@ -77,7 +78,7 @@ def _handler(a: argparse.Namespace) -> int:
     if not a.quiet:
         ok = df[df["error"] == ""]
         cov = ok["coverage_fraction"]
-        where = df.attrs["plots"][0].rsplit("/", 1)[0] if df.attrs["plots"] else "(no plots)"
+        where = str(Path(df.attrs["plots"][0]).parent) if df.attrs["plots"] else "(none)"
         print(
             f"sweep: {len(df)} runs in the table ({df.attrs['ran']} ran now, {df.attrs['kept']} kept); "
             f"{errors} errors; {int(ok['complete'].sum())} complete; coverage "

@@ -227,6 +227,8 @@ def _run_on(
     futures: dict[Future, RunSpec] = {
         client.submit(run_spec, s, key=f"swarmphys-run-{s.run_id}-{tag}", pure=False): s for s in specs
     }
+    if not client.nthreads():
+        bar.bar.write("sweep: the scheduler has no workers yet; the runs wait for the first one")
     threads, checked = total_threads(client), time.monotonic()
     in_flight = len(futures)
     for fut in as_completed(futures):
