@@ -13,6 +13,7 @@ machine's load does not always hit the same one.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import statistics
 import sys
 import tempfile
@@ -21,6 +22,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
+from swarmphys.sweeps.cluster import connect
 from swarmphys.sweeps.runner import Plan, _write_outputs, execute, plan_sweep
 from swarmphys.sweeps.table import ResultsTable
 from swarmphys.sweeps.task import RunOutput, RunSpec, run_spec
@@ -99,14 +101,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenario", default="hall-100x60")
     ap.add_argument("--radius", default="0.15,0.25")
-    ap.add_argument("--visibility", default="4,4.5,5,6")
+    ap.add_argument("--visibility", default="5,5.5,6,7")
     ap.add_argument("--seeds", default="2")
     ap.add_argument("--repeat", type=int, default=3)
     a = ap.parse_args()
-
-    import logging
-
-    from distributed import Client, LocalCluster
 
     log = sys.stderr
     with tempfile.TemporaryDirectory(prefix="swarmphys-bench-") as tmp:
@@ -117,28 +115,24 @@ def main() -> None:
         pool = ProcessPoolExecutor(2, initializer=_warm)
         list(pool.map(_sleep, [0.5, 0.5]))  # both processes up and warm
         pool_start = time.perf_counter() - t0 - 0.5
-        clusters = {}
-        starts = {}
+        stack = contextlib.ExitStack()
+        address: dict[int, str] = {}
+        starts: dict[int | str, float] = {}
         for n in (2, 1):
             t0 = time.perf_counter()
-            cluster = LocalCluster(
-                n_workers=n, threads_per_worker=1, dashboard_address=None, silence_logs=logging.ERROR
-            )
-            with Client(cluster) as c:
-                c.run(_warm)
-                starts[n] = time.perf_counter() - t0
-                t1 = time.perf_counter()
-                c.gather([c.submit(_noop, i, pure=False) for i in range(200)])
-                noop_ms = (time.perf_counter() - t1) / 200 * 1000 if n == 1 else None
-                if noop_ms is not None:
-                    starts["noop_ms"] = noop_ms
-            clusters[n] = cluster
+            c, _ = stack.enter_context(connect(workers=n))  # the sweep's own LocalCluster
+            c.run(_warm)
+            starts[n] = time.perf_counter() - t0
+            address[n] = c.scheduler.address
+            t1 = time.perf_counter()
+            c.gather([c.submit(_noop, i, pure=False) for i in range(200)])
+            starts[f"noop_{n}"] = (time.perf_counter() - t1) / 200 * 1000
 
         modes: list[tuple[str, Callable[[Plan], tuple[float, list[float]]]]] = [
             ("sequential, 1 process", sequential),
             ("ProcessPoolExecutor(2)", lambda p: pooled(p, pool)),
-            ("Dask LocalCluster, 2 workers", lambda p: dask(p, clusters[2].scheduler_address)),
-            ("Dask LocalCluster, 1 worker", lambda p: dask(p, clusters[1].scheduler_address)),
+            ("Dask LocalCluster, 2 workers", lambda p: dask(p, address[2])),
+            ("Dask LocalCluster, 1 worker", lambda p: dask(p, address[1])),
         ]
         walls: dict[str, list[float]] = {m: [] for m, _ in modes}
         work: dict[str, list[float]] = {m: [] for m, _ in modes}
@@ -152,8 +146,7 @@ def main() -> None:
                     f"repeat {rep + 1}: {name}: {wall:.2f} s (runs {sum(times):.2f} s)", file=log, flush=True
                 )
         pool.shutdown()
-        for cluster in clusters.values():
-            cluster.close()
+        stack.close()
 
     med = {m: statistics.median(w) for m, w in walls.items()}
     seq, pool_m = med["sequential, 1 process"], med["ProcessPoolExecutor(2)"]
@@ -188,7 +181,11 @@ def main() -> None:
             "< 50 ms",
         ),
         ("Dask 1 worker - sequential, per run", listed(over_seq, ".1f", " ms"), ""),
-        ("round trip of an empty task (200, 1 worker)", f"{starts['noop_ms']:.1f} ms", ""),
+        (
+            "empty task through Dask (200 of them)",
+            f"1 worker {starts['noop_1']:.1f} ms, 2 workers {starts['noop_2']:.1f} ms",
+            "",
+        ),
         (
             "speed-up, 2 workers over sequential",
             f"Dask {seq / d2:.2f}x, pool {seq / pool_m:.2f}x",

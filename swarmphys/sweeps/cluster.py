@@ -53,7 +53,8 @@ def connect(scheduler: str | None = None, workers: int | None = None) -> Iterato
             n_workers=n,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=None,  # no dashboard; its HTTP endpoints on a free loopback port, not
+            scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},  # 8787 (shared machines)
             silence_logs=logging.ERROR,
         ) as cluster,
         Client(cluster) as client,
