@@ -6,14 +6,17 @@ LocalCluster of 2 (and 1) single-threaded workers. Prints Markdown tables.
 
 Every mode does the same driver work per run (state file, row appended to a results table), and
 every pool or cluster is started and warmed (imports done) before its clock starts; start-up
-times are reported apart. The repetitions rotate the order of the modes so that a change of the
-machine's load does not always hit the same one.
+times are reported apart. All processes run with the thread settings Dask gives its workers
+(one BLAS thread), and the pool spawns its processes as Dask does. The repetitions rotate the
+order of the modes so that a change of the machine's load does not always hit the same one.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import multiprocessing
+import os
 import statistics
 import sys
 import tempfile
@@ -97,7 +100,22 @@ def dask(plan: Plan, address: str) -> tuple[float, list[float]]:
     return wall, [float(x) for x in df["wall_time_s"]]
 
 
+def _same_environment_as_dask_workers() -> None:
+    """Dask's nanny starts each worker with OMP/MKL/OPENBLAS_NUM_THREADS=1 (its config
+    `distributed.nanny.pre-spawn-environ`); give this process, and so the pool it spawns, the
+    same, or the comparison measures BLAS thread contention instead of the engines. numpy reads
+    them when it is loaded, so the benchmark starts itself again with them set."""
+    import dask
+    import distributed  # noqa: F401  # loads distributed's defaults into dask.config
+
+    env = {k: str(v) for k, v in dask.config.get("distributed.nanny.pre-spawn-environ").items()}
+    if any(os.environ.get(k) != v for k, v in env.items()):
+        os.environ.update(env)
+        os.execv(sys.executable, [sys.executable, *sys.argv])
+
+
 def main() -> None:
+    _same_environment_as_dask_workers()
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenario", default="hall-100x60")
     ap.add_argument("--radius", default="0.15,0.25")
@@ -112,7 +130,7 @@ def main() -> None:
         n_runs = len(_fresh_plan(a, root, "probe").grid.cells())
         _warm()
         t0 = time.perf_counter()
-        pool = ProcessPoolExecutor(2, initializer=_warm)
+        pool = ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn"), initializer=_warm)
         list(pool.map(_sleep, [0.5, 0.5]))  # both processes up and warm
         pool_start = time.perf_counter() - t0 - 0.5
         stack = contextlib.ExitStack()

@@ -140,6 +140,17 @@ def test_kill_9_then_resume_runs_each_cell_exactly_once(tiny: Path, tmp_path: Pa
     assert {p.stem for p in (out / "runs").glob("*.json")} == expected
 
 
+def test_progress_bar_shows_done_failed_running(capsys: pytest.CaptureFixture[str]) -> None:
+    from swarmphys.sweeps.runner import _Bar
+
+    bar = _Bar(total=5, done=1, enabled=True)
+    bar.update(failed=False, running=2)
+    bar.update(failed=True, running=1)
+    bar.close()
+    err = capsys.readouterr().err
+    assert "3/5" in err and "failed 1, running 1" in err
+
+
 def _wait_for(predicate: object, what: str, timeout: float = 60) -> None:
     end = time.monotonic() + timeout
     while not predicate():  # type: ignore[operator]
@@ -171,7 +182,7 @@ def test_external_scheduler_and_worker_processes(tiny: Path, tmp_path: Path) -> 
         with Client(address, timeout=30) as c:
             c.wait_for_workers(1, timeout=60)
         out = tmp_path / "sw"
-        code = main(["sweep", str(tiny), "--radius", "0.1,0.2", "--visibility", "3,4",
+        code = main(["sweep", str(tiny), "--visibility", "3,4", "--set", "coverage.max_robots=3,5000",
                      "--scheduler", address, "--out", str(out), "--quiet"])  # fmt: skip
         assert code == 0
         df = read_results(out / "results.csv")
@@ -180,6 +191,10 @@ def test_external_scheduler_and_worker_processes(tiny: Path, tmp_path: Path) -> 
         pids = {int(w.rsplit(":", 1)[1]) for w in df["worker"]}
         assert pids <= _children(worker.pid) and os.getpid() not in pids
         assert (df[df["visibility"] == 3]["bound"] == 10).all()  # floor(160 / (sqrt(3) * 9)) = 10
+        # a --set parameter is a column named as on the command line; 3 emitted robots + the base
+        capped = df[df["coverage.max_robots"] == 3]
+        assert len(capped) == 2 and (capped["robots"] == 4).all() and not capped["complete"].any()
+        assert df[df["coverage.max_robots"] == 5000]["complete"].all()
     finally:
         for proc in (worker, scheduler):
             if proc is not None:

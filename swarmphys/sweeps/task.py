@@ -115,8 +115,6 @@ def _gif(scn: Scenario, every: int) -> tuple[bytes | None, str]:
 
     Rendering costs 10-50x the run itself, so it is a second pass outside the run's time and
     time limit; a failure to render costs the GIF, not the row."""
-    from ..api import run
-
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     try:
         with tempfile.TemporaryDirectory(prefix="swarmphys-sweep-") as tmp:
