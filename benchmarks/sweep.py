@@ -25,6 +25,8 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
+import psutil
+
 from swarmphys.sweeps.cluster import connect
 from swarmphys.sweeps.runner import Plan, _write_outputs, execute, plan_sweep
 from swarmphys.sweeps.table import ResultsTable
@@ -39,6 +41,18 @@ def _warm() -> None:
 def _sleep(seconds: float) -> float:
     time.sleep(seconds)
     return seconds
+
+
+def cpu_seconds() -> float:
+    """CPU time (user + system) of this process and all its live descendants: the pool's and the
+    LocalClusters' workers live through the whole benchmark, so differences are each mode's work."""
+    me = psutil.Process()
+    total = 0.0
+    for proc in [me, *me.children(recursive=True)]:
+        with contextlib.suppress(psutil.NoSuchProcess):
+            t = proc.cpu_times()
+            total += t.user + t.system
+    return total
 
 
 def _noop(x: int) -> int:
@@ -154,14 +168,21 @@ def main() -> None:
         ]
         walls: dict[str, list[float]] = {m: [] for m, _ in modes}
         work: dict[str, list[float]] = {m: [] for m, _ in modes}
+        cpu: dict[str, list[float]] = {m: [] for m, _ in modes}
         for rep in range(a.repeat):
             order = modes[rep % len(modes) :] + modes[: rep % len(modes)]
             for k, (name, fn) in enumerate(order):
-                wall, times = fn(_fresh_plan(a, root, f"r{rep}m{k}"))
+                plan = _fresh_plan(a, root, f"r{rep}m{k}")
+                c0 = cpu_seconds()
+                wall, times = fn(plan)
+                cpu[name].append(cpu_seconds() - c0)
                 walls[name].append(wall)
                 work[name].append(sum(times))
                 print(
-                    f"repeat {rep + 1}: {name}: {wall:.2f} s (runs {sum(times):.2f} s)", file=log, flush=True
+                    f"repeat {rep + 1}: {name}: {wall:.2f} s "
+                    f"(runs {sum(times):.2f} s, cpu {cpu[name][-1]:.2f} s)",
+                    file=log,
+                    flush=True,
                 )
         pool.shutdown()
         stack.close()
@@ -171,16 +192,23 @@ def main() -> None:
     d2 = med["Dask LocalCluster, 2 workers"]
     print(f"{n_runs} runs of {a.scenario} (radius {a.radius}, visibility {a.visibility}, seeds {a.seeds}); ")
     print(f"median of {a.repeat} repetitions, every repetition in the same process, modes rotated.\n")
-    print("| mode | wall s (median) | each repetition | run time s (sum) | vs sequential | vs pool |")
-    print("|---|---|---|---|---|---|")
+    print(
+        "| mode | wall s (median) | each repetition | run time s (sum) | CPU s, all processes (median) "
+        "| vs sequential | vs pool |"
+    )
+    print("|---|---|---|---|---|---|---|")
     for name, _ in modes:
         each = ", ".join(f"{w:.2f}" for w in walls[name])
         print(
             f"| {name} | {med[name]:.2f} | {each} | {statistics.median(work[name]):.2f} "
+            f"| {statistics.median(cpu[name]):.2f} "
             f"| {seq / med[name]:.2f}x | {med[name] / pool_m:.3f} |"
         )
     dask2, dask1 = walls["Dask LocalCluster, 2 workers"], walls["Dask LocalCluster, 1 worker"]
     ratios = [d / p for d, p in zip(dask2, walls["ProcessPoolExecutor(2)"], strict=True)]
+    cpu_ratios = [
+        d / p for d, p in zip(cpu["Dask LocalCluster, 2 workers"], cpu["ProcessPoolExecutor(2)"], strict=True)
+    ]
     over1 = [(w - s) / n_runs * 1000 for w, s in zip(dask1, work["Dask LocalCluster, 1 worker"], strict=True)]
     over_seq = [(w - s) / n_runs * 1000 for w, s in zip(dask1, walls["sequential, 1 process"], strict=True)]
 
@@ -192,7 +220,12 @@ def main() -> None:
         f"LocalCluster(2) {starts[2]:.2f} s, LocalCluster(1) {starts[1]:.2f} s, pool(2) {pool_start:.2f} s"
     )
     rows = [
-        ("Dask (2 workers) / ProcessPoolExecutor(2), per repetition", listed(ratios, ".3f"), "within 1.05"),
+        (
+            "Dask (2 workers) / ProcessPoolExecutor(2), wall time per repetition",
+            listed(ratios, ".3f"),
+            "within 1.05",
+        ),
+        ("the same, CPU time of all processes (load-independent)", listed(cpu_ratios, ".3f"), ""),
         (
             "Dask overhead per run, 1 worker: (wall - sum of run times) / runs",
             listed(over1, ".1f", " ms"),
