@@ -221,6 +221,7 @@ def test_external_scheduler_and_worker_processes(tiny: Path, tmp_path: Path) -> 
         (["--run-timeout", "0"], "--run-timeout: must be a positive"),
         (["--video-every", "0"], "--video-every: must be at least 1"),
         (["--workers", "0"], "--workers: must be at least 1"),
+        (["--workers", "2", "--scheduler", "tcp://127.0.0.1:9"], "--workers: only for a LocalCluster"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(

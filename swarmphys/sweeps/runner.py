@@ -274,6 +274,8 @@ def sweep(
     """
     if workers is not None and workers < 1:
         raise SweepError(f"--workers: must be at least 1, got {workers}")
+    if workers is not None and scheduler is not None:
+        raise SweepError("--workers: only for a LocalCluster; a --scheduler's cluster has its own workers")
     plan = plan_sweep(
         scenario,
         out=out,
