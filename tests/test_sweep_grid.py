@@ -61,6 +61,9 @@ def test_types_follow_the_dataclass_fields() -> None:
     known = sweepable(SCN)
     assert known["coverage.max_robots"].kind is int and known["coverage.rules"].kind is str
     assert known["radius"].kind is float and known["dispatch.k"].kind is float
+    assert known["dispatch.wheelbase"].kind is float  # float | None: a default computed from R
+    assert known["dispatch.route"].kind is bool and "events" not in " ".join(known)
+    assert parse_values("route", "true,False", bool) == (True, False)
     assert parse_values("m", "100:300:3", int) == (100, 200, 300)
     assert all(type(v) is int for v in parse_values("m", "100:300:3", int))
     with pytest.raises(GridError, match="not an integer"):

@@ -100,6 +100,14 @@ class Grid:
 # --------------------------------------------------------------------------- parameters
 
 
+def _scalar(hint: Any) -> type | None:
+    """float, int, str or bool for a field of that type, or of that type or None (a key whose
+    default is computed, like dispatch.wheelbase); None for anything else (points, lists)."""
+    args = [a for a in typing.get_args(hint) if a is not type(None)]
+    kind = args[0] if len(args) == 1 and type(None) in typing.get_args(hint) else hint
+    return kind if kind in (float, int, str, bool) else None
+
+
 def sweepable(scn: Scenario) -> dict[str, Param]:
     """Every parameter that can be swept, by name: the scalar fields of each table of the scenario."""
     out: dict[str, Param] = {}
@@ -109,8 +117,8 @@ def sweepable(scn: Scenario) -> dict[str, Param]:
             continue
         hints = typing.get_type_hints(type(table))
         for g in dataclasses.fields(table):
-            kind = hints.get(g.name)
-            if kind in (float, int, str, bool) and (f.name, g.name) != _SEED:
+            kind = _scalar(hints.get(g.name))
+            if kind is not None and (f.name, g.name) != _SEED:
                 out[f"{f.name}.{g.name}"] = Param(f"{f.name}.{g.name}", f.name, g.name, kind)
     for short, (section, key) in SHORT_NAMES.items():
         full = out.pop(f"{section}.{key}")
