@@ -1,13 +1,15 @@
 """swarmphys: bearing-only robot-swarm coverage on a 2D rigid-body physics engine (pymunk).
 
 Entry points: :func:`run` (scenario in, result out, optional video/state), :func:`load_scenario`,
-:func:`run_coverage` (the run loop on a validated Scenario), :func:`render_png`, :func:`sweep`
-(a grid of runs on Dask, a pandas DataFrame out; imported on first use, it brings pandas and dask).
+:func:`run_coverage` (the run loop on a validated Scenario), :func:`render_png`,
+:func:`load_map` (a ROS map_server map as a Scenario), :func:`sweep` (a grid of runs on Dask, a
+pandas DataFrame out; imported on first use, it brings pandas and dask).
 """
 
 from typing import TYPE_CHECKING, Any
 
 from .api import render_png, run
+from .maps import import_map, load_map
 from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
@@ -22,6 +24,8 @@ __all__ = [
     "ScenarioError",
     "Snapshot",
     "bundled_scenarios",
+    "import_map",
+    "load_map",
     "load_scenario",
     "render_png",
     "run",
