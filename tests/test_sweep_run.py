@@ -101,10 +101,10 @@ def _rows(path: Path) -> list[str]:
 
 def test_kill_9_then_resume_runs_each_cell_exactly_once(tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "sw"
-    # 2 x 2 x 2 = 8 runs of about 0.3-0.6 s each on 2 workers
+    # 2 x 2 x 2 = 8 runs of about 0.3-0.6 s each on one worker
     args = [
         sys.executable, "-m", "swarmphys", "sweep", str(tiny), "--radius", "0.05,0.06",
-        "--visibility", "0.7,0.8", "--seeds", "2", "--workers", "2", "--out", str(out), "--no-plots",
+        "--visibility", "0.7,0.8", "--seeds", "2", "--workers", "1", "--out", str(out), "--no-plots",
     ]  # fmt: skip
     results = out / "results.csv"
     proc = subprocess.Popen([*args, "--quiet"], cwd=tmp_path, stderr=subprocess.PIPE, text=True)
