@@ -143,3 +143,17 @@ def test_run_ids_are_file_safe_and_distinct(texts: list[str]) -> None:
     ids = [run_id((("radius", 0.1), ("coverage.rules", t)), 1) for t in texts]
     assert len(set(ids)) == len(ids)
     assert all(_SAFE.fullmatch(i) for i in ids)
+
+
+def test_the_sweep_fingerprint_ignores_keys_at_their_defaults() -> None:
+    from swarmphys.sweeps.runner import _fingerprint
+
+    @dataclass(frozen=True)
+    class Extended(CoverageParams):
+        bearing_noise: float = 0.0
+
+    # a key added later (at its default) keeps a sweep resumable; a changed value does not
+    assert _fingerprint(replace(SCN, coverage=Extended())) == _fingerprint(SCN)
+    assert _fingerprint(replace(SCN, coverage=Extended(bearing_noise=0.1))) != _fingerprint(SCN)
+    assert _fingerprint(replace(SCN, source="elsewhere.toml")) == _fingerprint(SCN)
+    assert _fingerprint(SCN.with_overrides(visibility=4.0)) != _fingerprint(SCN)

@@ -79,9 +79,28 @@ class Plan:
 # --------------------------------------------------------------------------- checks
 
 
+def _canonical(value: Any) -> Any:
+    """A scenario as plain data, leaving out every field at its default: a key added to the
+    scenario dataclasses later (with a default) does not change the fingerprint of a sweep."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        out = {}
+        for f in dataclasses.fields(value):
+            v = getattr(value, f.name)
+            if f.default is not dataclasses.MISSING and v == f.default:
+                continue
+            if f.default_factory is not dataclasses.MISSING and v == f.default_factory():
+                continue
+            out[f.name] = _canonical(v)
+        return out
+    if isinstance(value, (tuple, list)):
+        return [_canonical(v) for v in value]
+    return value
+
+
 def _fingerprint(scn: Scenario) -> str:
     """A hash of everything that defines the scenario's runs (not where it was read from)."""
-    return hashlib.sha256(repr(dataclasses.replace(scn, source="")).encode()).hexdigest()[:16]
+    data = _canonical(dataclasses.replace(scn, source=""))
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def _manifest(plan: Plan) -> dict[str, Any]:
