@@ -90,7 +90,9 @@ def _canonical(value: Any) -> Any:
                 continue
             if f.default_factory is not dataclasses.MISSING and v == f.default_factory():
                 continue
-            out[f.name] = _canonical(v)
+            c = _canonical(v)
+            if c != {} or not dataclasses.is_dataclass(v):  # a table all at its defaults adds nothing
+                out[f.name] = c
         return out
     if isinstance(value, (tuple, list)):
         return [_canonical(v) for v in value]
