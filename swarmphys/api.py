@@ -3,6 +3,9 @@
 >>> import swarmphys
 >>> result = swarmphys.run("rect-25x20", seed=3, visibility=4.0, video="room.mp4")
 >>> result.metrics["coverage_fraction"], result.complete
+
+A video lasts about ``duration`` seconds (60) whatever the floor: a headless pass counts the
+physics steps first (:func:`plan_frames`), then the run is rendered with the stride that fits.
 """
 
 from __future__ import annotations
@@ -12,11 +15,35 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from .render.plan import DEFAULT_DURATION, FramePlan, clock_speedup, fit_size, frame_plan, hold_frames
 from .scenario import Scenario, load_scenario
 from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
 
-__all__ = ["render_png", "run"]
+__all__ = ["count_steps", "plan_frames", "render_png", "run"]
+
+
+def count_steps(
+    scn: Scenario, *, incremental: bool = True, progress: Callable[[int, int], None] | None = None
+) -> tuple[int, ...]:
+    """Physics steps of each phase of a run (coverage; dispatch adds its own), from a headless
+    run: a run is a pure function of scenario and seed, and ~50x cheaper without frames."""
+    result = run_coverage(scn, incremental=incremental, progress=progress)
+    return (int(result.metrics["physics_steps"]),)
+
+
+def plan_frames(
+    scn: Scenario,
+    *,
+    fps: float = 30.0,
+    duration: float = DEFAULT_DURATION,
+    incremental: bool = True,
+    progress: Callable[[int, int], None] | None = None,
+) -> FramePlan:
+    """The stride that gives about ``duration`` seconds of frames at ``fps``, from the physics
+    steps that a headless pass counts (the rendered run then takes exactly as many)."""
+    steps = count_steps(scn, incremental=incremental, progress=progress)
+    return frame_plan(steps, fps=fps, duration=duration)
 
 
 def run(
@@ -25,8 +52,10 @@ def run(
     video: str | os.PathLike[str] | None = None,
     png: str | os.PathLike[str] | None = None,
     state: str | os.PathLike[str] | None = None,
-    every: int = 4,
+    every: int | None = None,
     fps: float = 30.0,
+    duration: float = DEFAULT_DURATION,
+    size: tuple[int, int] | None = None,
     progress: Callable[[int, int], None] | None = None,
     on_snapshot: Callable[[Snapshot], None] | None = None,
     incremental: bool = True,
@@ -34,21 +63,34 @@ def run(
 ) -> CoverageResult:
     """Run coverage of a scenario (path, bundled name or Scenario) with overrides such as
     seed=, radius=, visibility=, rules=, max_robots=; optionally write a video (.mp4/.gif,
-    with a PNG of the final network beside it), a PNG alone, and the state file."""
+    with a PNG of the final network beside it), a PNG alone, and the state file.
+
+    Frames (video or ``on_snapshot``) come every ``every`` physics steps; by default every
+    so many that the video lasts about ``duration`` seconds at ``fps`` (:func:`plan_frames`),
+    the final frame held two seconds more. ``size`` is the box the frame fits in, at the
+    floor's aspect ratio (default: a size at which a robot is a few pixels across).
+    """
     scn = (
         scenario.with_overrides(**overrides)
         if isinstance(scenario, Scenario)
         else load_scenario(scenario, **overrides)
     )
+    if every is None:
+        wanted = video is not None or on_snapshot is not None
+        every = plan_frames(scn, fps=fps, duration=duration, incremental=incremental).stride if wanted else 4
+    frame_size: tuple[int, int] | None = None
+    if video is not None or png is not None:
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+        frame_size = fit_size(scn, size)
     if video is None:
         result = run_coverage(
             scn, on_snapshot=on_snapshot, every=every, progress=progress, incremental=incremental
         )
     else:
-        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
         from .render import Recorder
 
-        with Recorder(scn, video, fps=fps) as rec:
+        assert frame_size is not None  # computed above for every video
+        with Recorder(scn, video, fps=fps, size=frame_size, speedup=clock_speedup(every, fps)) as rec:
 
             def sink(s: Snapshot) -> None:
                 rec(s)
@@ -58,10 +100,11 @@ def run(
             result = run_coverage(
                 scn, on_snapshot=sink, every=every, progress=progress, incremental=incremental
             )
-            rec.finish(result.final, hold=int(fps))
+            rec.finish(result.final, hold=hold_frames(fps))
         png = png or Path(video).with_suffix(".png")
     if png is not None and result.final is not None:
-        render_png(scn, result.final, png)
+        assert frame_size is not None
+        render_png(scn, result.final, png, size=frame_size)
     if state is not None:
         from .state import write_state
 

@@ -18,10 +18,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
-from .scenario import DEFAULT_SCENARIO, ScenarioError, bundled_scenarios, load_scenario
+from . import replay
+from .scenario import DEFAULT_SCENARIO, Scenario, ScenarioError, bundled_scenarios, load_scenario
 from .summary import summary_line
 
-__all__ = ["SUBCOMMANDS", "BadInput", "Subcommand", "main", "writable"]
+__all__ = ["SUBCOMMANDS", "BadInput", "Subcommand", "check_display", "frame_size", "main", "writable"]
 
 VIDEO_EXTS = (".mp4", ".gif")
 
@@ -61,18 +62,54 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument("--visibility", type=float, help="visibility r_v")
     run.add_argument("--max-robots", type=int, help="robots the base stations can emit in all")
     run.add_argument("--rules", choices=("swarmphys", "thesis"), help="deployment rules")
-    run.add_argument("--every", type=int, default=4, help="a video frame every K physics steps (default 4)")
+    run.add_argument(
+        "--every",
+        type=int,
+        help="a frame every K physics steps (default: as many as make the video last --duration seconds)",
+    )
+    run.add_argument(
+        "--duration", type=float, default=60.0, help="seconds of video for the run, then 2 s of its end (60)"
+    )
     run.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
+    run.add_argument(
+        "--size", type=frame_size, help="the box the frame fits in, WxH (default: a robot is a few pixels)"
+    )
+    run.add_argument("--view", action="store_true", help="show the run live in a window (keys: README)")
     run.add_argument("--no-video", action="store_true", help="write no video (and no PNG)")
     run.add_argument("--quiet", action="store_true", help="no progress bar or summary")
 
 
-def _progress(quiet: bool) -> tuple[Callable[[int, int], None] | None, Callable[[], None]]:
+def frame_size(text: str) -> tuple[int, int]:
+    """argparse type of --size: WxH, each side 64 to 8192 pixels."""
+    w, sep, h = text.lower().partition("x")
+    if sep and w.isdigit() and h.isdigit() and 64 <= int(w) <= 8192 and 64 <= int(h) <= 8192:
+        return int(w), int(h)
+    raise argparse.ArgumentTypeError(f"expected WxH, each from 64 to 8192 pixels, got {text!r}")
+
+
+VIEW_DRIVER_ENV = "SWARMPHYS_VIEW_DRIVER"  # names the window's SDL driver, skipping the display check
+
+
+def check_display(option: str, instead: str) -> str | None:
+    """Before anything runs: the SDL driver for a window, or BadInput saying there is no display."""
+    from .render.viewer import NoDisplay, open_display
+
+    driver = os.environ.get(VIEW_DRIVER_ENV) or None
+    try:
+        open_display(driver)
+    except NoDisplay as e:
+        raise BadInput(f"{option}: {e}; {instead}") from None
+    return driver
+
+
+def _progress(
+    quiet: bool, desc: str = "coverage"
+) -> tuple[Callable[[int, int], None] | None, Callable[[], None]]:
     if quiet:
         return None, lambda: None
     from tqdm import tqdm
 
-    bar = tqdm(desc="coverage", unit=" cycles", file=sys.stderr, dynamic_ncols=True, leave=True)
+    bar = tqdm(desc=desc, unit=" cycles", file=sys.stderr, dynamic_ncols=True, leave=True)
 
     def update(robots: int, fence: int) -> None:
         bar.update(1)
@@ -102,11 +139,31 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
     return out
 
 
+def _plan(scn: Scenario, a: argparse.Namespace) -> int:
+    """The frame stride: --every, or the one that fits --duration (a headless pass counts steps)."""
+    from .api import plan_frames
+    from .render.draw import speed_label
+
+    update, close_bar = _progress(a.quiet, "plan (headless)")
+    try:
+        plan = plan_frames(scn, fps=a.fps, duration=a.duration, progress=update)
+    finally:
+        close_bar()
+    if not a.quiet:
+        print(
+            f"swarmphys: {plan.steps} physics steps: a frame every {plan.stride} steps, "
+            f"{plan.seconds:.1f} s at {a.fps:g} frames/s ({speed_label(plan.speedup)})",
+            file=sys.stderr,
+        )
+    return plan.stride
+
+
 def _cmd_run(a: argparse.Namespace) -> int:
     from .api import run
+    from .simulation import STOPPED
 
-    if a.every < 1 or a.fps <= 0:
-        raise BadInput("--every must be >= 1 and --fps > 0")
+    if (a.every is not None and a.every < 1) or a.fps <= 0 or a.duration <= 0:
+        raise BadInput("--every must be >= 1, --fps and --duration > 0")
     scn = load_scenario(
         a.scenario,
         seed=a.seed,
@@ -118,13 +175,36 @@ def _cmd_run(a: argparse.Namespace) -> int:
     out = _check_out(a.out, scn.name, a.no_video)
     if a.state:
         writable("--state", Path(a.state))
-    update, close_bar = _progress(a.quiet)
+    driver = check_display("--view", "write a video instead with --out run.mp4") if a.view else None
+    every = a.every if a.every is not None or not (out or a.view) else _plan(scn, a)
+    viewer = None
+    if a.view:
+        from .render.plan import fit_size
+        from .render.viewer import Viewer
+
+        viewer = Viewer(scn, size=fit_size(scn, a.size), fps=a.fps, stride=every, driver=driver)
     try:
-        result = run(scn, video=out, state=a.state, every=a.every, fps=a.fps, progress=update)
+        update, close_bar = _progress(a.quiet)
+        try:
+            result = run(
+                scn,
+                video=out,
+                state=a.state,
+                every=every,
+                fps=a.fps,
+                size=a.size,
+                progress=update,
+                on_snapshot=viewer,
+            )
+        finally:
+            close_bar()
+        if not a.quiet:
+            print(summary_line(scn.name, result.metrics, str(out) if out else None), file=sys.stderr)
+        if viewer is not None and result.metrics["incomplete_reason"] != STOPPED:
+            viewer.hold(result.final)  # the end stays on screen until q, Esc or close
     finally:
-        close_bar()
-    if not a.quiet:
-        print(summary_line(scn.name, result.metrics, str(out) if out else None), file=sys.stderr)
+        if viewer is not None:
+            viewer.close()
     return 0 if result.complete else 1
 
 
@@ -144,6 +224,7 @@ SUBCOMMANDS: tuple[Subcommand, ...] = (
         "run", "run coverage on a scenario and write a video and a state file", _run_arguments, _cmd_run
     ),
     Subcommand("scenarios", "list the bundled scenarios", lambda p: None, _cmd_scenarios),
+    Subcommand("view", replay.HELP, replay.add_arguments, replay.handle),
 )
 
 

@@ -22,10 +22,12 @@ from .bodies.disc import DiscRobot
 from .controller import Controller
 from .scenario import Scenario
 from .sensing import Camera
-from .snapshot import Snapshot
+from .snapshot import Snapshot, StopRequested
 from .world import World
 
-__all__ = ["CoverageResult", "Robot", "Simulation", "run_coverage"]
+__all__ = ["STOPPED", "CoverageResult", "Robot", "Simulation", "run_coverage"]
+
+STOPPED = "stopped by the user"  # incomplete_reason of a run a snapshot sink ended (StopRequested)
 
 
 @dataclass(frozen=True)
@@ -261,6 +263,14 @@ class Simulation:
             caption=caption,
         )
 
+    def recall_in_flight(self) -> None:
+        """Take robots that hold no slot yet (a test drive or a newcomer cut short) out of the
+        world, so a run stopped mid-cycle ends with the network as it stands."""
+        for rid in sorted(set(self.world.robot_ids()) - self.slot_of.keys()):
+            self.world.remove_robot(rid)
+            self.deployed -= 1
+        self.moving = set()
+
     def placed_robots(self) -> list[int]:
         return sorted(self.robot_at.values())
 
@@ -302,7 +312,12 @@ def run_coverage(
         if sim.planner.cycle > cycle_cap:
             reason = f"cycle limit ({cycle_cap}) reached"
             break
-        sim.cycle(exp)
+        try:
+            sim.cycle(exp)
+        except StopRequested:  # the live window's q: end here, outputs written as for any end
+            sim.recall_in_flight()
+            reason = STOPPED
+            break
         if progress is not None:
             progress(len(sim.robot_at), sim.planner.open_items())
     wall = time.perf_counter() - t_start

@@ -10,7 +10,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["EdgeKind", "Snapshot"]
+__all__ = ["EdgeKind", "Snapshot", "StopRequested"]
+
+
+class StopRequested(Exception):
+    """Raised by a snapshot sink (the live window's q, Esc or close) to end the run now.
+
+    The run catches it and ends incomplete with ``incomplete_reason = "stopped by the user"``;
+    its outputs (state file, video so far) are written whole as for any other end.
+    """
 
 
 class EdgeKind:

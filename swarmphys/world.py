@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import pymunk
 
-__all__ = ["ROBOT", "WALL", "TouchEvent", "World", "sensor_index"]
+__all__ = ["DT", "ROBOT", "WALL", "TouchEvent", "World", "sensor_index"]
 
 Point = tuple[float, float]
 
@@ -21,6 +21,7 @@ WALL = 1  # collision type and filter category of wall segments
 ROBOT = 2  # collision type and filter category of robot bodies
 BASE = 4  # filter category of base-station robots (robots leaving a base pass through it)
 _ALL = WALL | ROBOT | BASE
+DT = 1.0 / 30.0  # simulated seconds per physics step (the default of every run)
 _WALLS_ONLY = pymunk.ShapeFilter(mask=WALL)
 _ROBOTS_ONLY = pymunk.ShapeFilter(mask=ROBOT | BASE)
 
@@ -58,7 +59,7 @@ class World:
         radius: float,
         *,
         touch_sensors: int = 8,
-        dt: float = 1.0 / 30.0,
+        dt: float = DT,
     ) -> None:
         self.radius = float(radius)
         self.dt = float(dt)

@@ -66,7 +66,9 @@ def test_gif_and_png_written(tmp_path: Path) -> None:
     with Image.open(out) as im:
         assert im.n_frames > 10
     with Image.open(out.with_suffix(".png")) as im:
-        assert im.size == (960, 720)
+        # the default box 960 x 720 cut to the 25 x 20 room's aspect: the height is the limit
+        w, h = im.size
+        assert h == 720 and w % 16 == 0 and 25 / 20 * (h - 100) < w < 960
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.gif", "run.png"]
 
 

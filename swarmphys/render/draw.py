@@ -20,7 +20,7 @@ from ..scenario import Point, Scenario
 from ..snapshot import EdgeKind, Snapshot
 from ._pg import even, pygame_module
 
-__all__ = ["COLORS", "EDGE_COLORS", "FrameRenderer"]
+__all__ = ["COLORS", "EDGE_COLORS", "FrameRenderer", "speed_label"]
 
 RGB = tuple[int, int, int]
 
@@ -50,6 +50,11 @@ EDGE_COLORS: dict[int, RGB] = {
 _EDGE_ORDER = (EdgeKind.NORMAL, EdgeKind.FROZEN, EdgeKind.OBSTACLE, EdgeKind.FENCE)
 
 
+def speed_label(speedup: float) -> str:
+    """How much faster than real time a clock runs: "x40", "x2.5", "x0.5"."""
+    return f"x{speedup:.0f}" if speedup >= 10 else f"x{speedup:.2g}"
+
+
 def _scenario_points(scn: Scenario) -> list[Point]:
     pts: list[Point] = list(scn.boundary)
     for poly in (*scn.obstacles, *scn.barriers):
@@ -67,10 +72,17 @@ class FrameRenderer:
     """
 
     def __init__(
-        self, scn: Scenario, size: tuple[int, int] = (960, 720), *, margin: int | None = None
+        self,
+        scn: Scenario,
+        size: tuple[int, int] = (960, 720),
+        *,
+        margin: int | None = None,
+        view: tuple[float, float, float] | None = None,
+        speedup: float | None = None,
     ) -> None:
         pg = pygame_module()
         self.scn = scn
+        self.speedup = speedup  # simulated seconds per second of video, shown as "x40" in the caption
         w, h = even(size[0], 16), even(size[1], 16)
         self.size: tuple[int, int] = (w, h)
 
@@ -88,6 +100,9 @@ class FrameRenderer:
         avail_h = max(1, h - self.caption_height - 2 * self.margin)
         self.scale = float(min(avail_w / span[0], avail_h / span[1]))  # pixels per metre
         cx, cy = (lo + hi) / 2.0
+        if view is not None:  # (centre x, centre y, pixels per metre): a zoomed or panned window
+            cx, cy, self.scale = (float(v) for v in view)
+        self.view: tuple[float, float, float] = (float(cx), float(cy), self.scale)
         self._sx0 = w / 2.0 - cx * self.scale  # screen x = sx0 + x * scale
         self._sy0 = (
             self.caption_height + self.margin + avail_h / 2.0 + cy * self.scale
@@ -129,6 +144,10 @@ class FrameRenderer:
     def world_to_screen(self, x: float, y: float) -> tuple[int, int]:
         """Pixel (column, row) of the world point (x, y)."""
         return (round(self._sx0 + x * self.scale), round(self._sy0 - y * self.scale))
+
+    def screen_to_world(self, px: float, py: float) -> tuple[float, float]:
+        """The world point under the pixel (column, row): the inverse of :meth:`world_to_screen`."""
+        return ((px - self._sx0) / self.scale, (self._sy0 - py) / self.scale)
 
     def world_to_screen_array(self, points: np.ndarray | Sequence[Point]) -> np.ndarray:
         """Vectorised :meth:`world_to_screen`: (n, 2) world -> (n, 2) int pixels."""
@@ -226,7 +245,8 @@ class FrameRenderer:
             pts = spos[idx].tolist()
             for x, y in pts:
                 circle(surf, color, (x, y), r)
-            if ticks:
+            idx = idx[np.isfinite(angles[idx])]  # a NaN heading is unknown (a replayed state file)
+            if ticks and idx.size:
                 a = angles[idx]
                 c, s = np.cos(a), -np.sin(a)  # screen y points down
                 p0 = spos[idx] + np.stack([c, s], axis=1) * (0.4 * r)
@@ -258,7 +278,7 @@ class FrameRenderer:
             self.scn.name,
             f"step {snap.step}",
             f"cycle {snap.cycle}",
-            f"t {snap.time:.1f} s",
+            f"t {snap.time:.1f} s" + (f" {speed_label(self.speedup)}" if self.speedup else ""),
             f"robots {n_alive}" + (f"/{n}" if n_alive != n else ""),
         ]
         try:

@@ -28,8 +28,9 @@ class Recorder:
         path: str | os.PathLike[str],
         fps: float = 30.0,
         size: tuple[int, int] = (960, 720),
+        speedup: float | None = None,
     ) -> None:
-        self.renderer = FrameRenderer(scn, size=size)
+        self.renderer = FrameRenderer(scn, size=size, speedup=speedup)
         self.writer = open_writer(path, fps=fps, size=self.renderer.size)
         self.path = Path(path)
         self.last: Snapshot | None = None

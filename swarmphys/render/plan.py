@@ -1,0 +1,127 @@
+"""How a run becomes a video people watch: the frame stride, the clock's speed-up, the frame size.
+
+A run takes tens of thousands of physics steps (150 000 on a 3000-robot floor); a frame every
+few steps gives videos of many minutes that take longer to render than the run. The stride is
+chosen instead so the video lasts about ``duration`` seconds whatever the floor, and the frame
+size so a robot is a few pixels across. Everything here is plain arithmetic on step counts,
+so one function (:func:`frame_plan`) decides the stride for every phase of a run.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..world import DT
+from .draw import FrameRenderer, _scenario_points
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..scenario import Scenario
+
+__all__ = [
+    "DEFAULT_DURATION",
+    "HOLD_SECONDS",
+    "FramePlan",
+    "clock_speedup",
+    "default_box",
+    "fit_size",
+    "frame_plan",
+    "hold_frames",
+]
+
+DEFAULT_DURATION = 60.0  # seconds of video for the run itself
+HOLD_SECONDS = 2.0  # the final frame is held this long at the end of a video
+ROBOT_PIXELS = 2.0  # a robot's radius in pixels that the default frame size aims at
+MIN_BOX = (960, 720)  # the default size is at least this (small floors) ...
+MAX_BOX = (1920, 1088)  # ... and at most this (1080p, a multiple of 16)
+
+
+def clock_speedup(stride: int, fps: float, dt: float = DT) -> float:
+    """Simulated seconds per second of video when a frame is taken every ``stride`` steps."""
+    return stride * dt * fps
+
+
+def hold_frames(fps: float) -> int:
+    """Frames that hold the final state for :data:`HOLD_SECONDS` at ``fps``."""
+    return max(1, round(HOLD_SECONDS * fps))
+
+
+@dataclass(frozen=True)
+class FramePlan:
+    """A frame every ``stride`` of the run's ``steps`` physics steps: ``frames`` frames of the run,
+    then ``hold`` frames of its end."""
+
+    steps: int
+    stride: int
+    frames: int
+    hold: int
+    fps: float
+    speedup: float  # simulated seconds per second of video ("x40" in the caption)
+
+    @property
+    def seconds(self) -> float:
+        """Length of the video, the final hold included."""
+        return (self.frames + self.hold) / self.fps
+
+
+def frame_plan(
+    phase_steps: Sequence[int], *, fps: float, duration: float = DEFAULT_DURATION, every: int | None = None
+) -> FramePlan:
+    """The stride that makes the phases (physics steps of coverage, dispatch, ...) last about
+    ``duration`` seconds of video at ``fps``; ``every`` (a fixed stride) wins when given.
+
+    A run takes a snapshot when its step counter is a multiple of the stride, so it gives
+    ``sum(phase_steps) // stride`` frames; the stride is the one whose frame count is nearest
+    ``duration * fps`` (frames fall as the stride grows, so it is floor or ceil of
+    steps / target). It is at least 1: a run shorter than ``duration`` at one frame per step
+    gives a shorter video rather than a slow-motion one.
+    """
+    total = int(sum(phase_steps))
+    if every is None:
+        target = max(1.0, duration * fps)
+        lo = max(1, int(total // target))
+        stride = min((lo, lo + 1), key=lambda k: (abs(total // k - target), k))
+    else:
+        stride = max(1, int(every))
+    return FramePlan(total, stride, total // stride, hold_frames(fps), float(fps), clock_speedup(stride, fps))
+
+
+def _extent(scn: Scenario) -> tuple[float, float]:
+    pts = np.asarray(_scenario_points(scn), dtype=float).reshape(-1, 2)
+    span = np.maximum(pts.max(axis=0) - pts.min(axis=0), 1e-9)
+    return float(span[0]), float(span[1])
+
+
+def default_box(scn: Scenario) -> tuple[int, int]:
+    """The box the default frame fits in: a robot about :data:`ROBOT_PIXELS` in radius,
+    within :data:`MIN_BOX` .. :data:`MAX_BOX` (margins and caption take about 10 %)."""
+    sx, sy = _extent(scn)
+    s = ROBOT_PIXELS / scn.robot.radius
+    w = min(MAX_BOX[0], max(MIN_BOX[0], math.ceil(sx * s / 0.92)))
+    h = min(MAX_BOX[1], max(MIN_BOX[1], math.ceil(sy * s / 0.88)))
+    return w, h
+
+
+def fit_size(scn: Scenario, box: tuple[int, int] | None = None, multiple: int = 16) -> tuple[int, int]:
+    """The frame size within ``box`` (default :func:`default_box`) that has the floor's aspect
+    ratio (no empty bands beside the floor), both sides multiples of ``multiple``.
+
+    The renderer at the box size says how many pixels per unit the floor gets; the frame is cut
+    to the floor's extent at that scale plus margins and caption, and checked once more at the
+    cut size (the caption and margins scale a little with the frame).
+    """
+    bw, bh = box if box is not None else default_box(scn)
+    cap_w, cap_h = max(multiple, bw // multiple * multiple), max(multiple, bh // multiple * multiple)
+    sx, sy = _extent(scn)
+    w, h = cap_w, cap_h
+    for _ in range(2):
+        r = FrameRenderer(scn, size=(w, h))
+        used_w = sx * r.scale + 2 * r.margin
+        used_h = sy * r.scale + 2 * r.margin + r.caption_height
+        w = min(cap_w, max(multiple, math.ceil(used_w / multiple - 1e-9) * multiple))
+        h = min(cap_h, max(multiple, math.ceil(used_h / multiple - 1e-9) * multiple))
+    return w, h
