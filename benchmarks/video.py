@@ -4,7 +4,9 @@ For each floor, in one run:
 
 - **headless**: the run without frames (`swarmphys.run(scn)`);
 - **before**: the video as `swarmphys run` wrote it before issue 9: a frame every 4 physics
-  steps at 960 x 720, the final frame held 1 s (a Recorder fed by `run_coverage(every=4)`);
+  steps at 960 x 720, the final frame held 1 s (a Recorder fed by `run_coverage(every=4)`),
+  and the caption's coverage computed as it was then, over the whole floor after every placed
+  robot (every 25th from 500 robots on); today a CoverageTracker adds each robot's disc;
 - **after**: today's default, `swarmphys.run(scn, video=...)`: a headless pass counts the
   physics steps, then the run is rendered with the stride that gives about 60 s of video,
   at the floor's aspect ratio and a size where a robot is visible, the end held 2 s.
@@ -39,6 +41,7 @@ from scale import FLOORS, Floor
 
 import swarmphys
 from swarmphys import load_scenario
+from swarmphys.metrics import coverage_fraction
 from swarmphys.render import Recorder, render_png
 from swarmphys.render.plan import fit_size, frame_plan
 from swarmphys.scenario import Scenario
@@ -68,11 +71,26 @@ def video_facts(path: Path) -> tuple[int, float, float]:
     return int(frames), float(secs), path.stat().st_size / 1e6
 
 
+def old_caption_coverage(scn: Scenario, last: list[Snapshot]):
+    """A progress callback that spends what the caption's coverage cost before issue 9: the
+    whole floor's coverage_fraction (grid r_v / 8) whenever a robot was placed, every 25th
+    robot from 500 on (its value is not used: the caption shows the tracker's)."""
+    placed = [0]
+
+    def progress(robots: int, fence: int) -> None:
+        if robots != placed[0] and (robots < 500 or robots % 25 == 0) and last:
+            coverage_fraction(scn, last[-1].positions, resolution=scn.robot.visibility / 8)
+        placed[0] = robots
+
+    return progress
+
+
 def before(scn: Scenario, out: Path, budget: float, steps: int) -> dict:
     """The pre-issue-9 video path, stopped after `budget` seconds if it takes longer."""
     t0 = time.perf_counter()
     planned = steps // BEFORE_EVERY
     done = 0
+    last: list[Snapshot] = []
 
     with Recorder(scn, out, fps=FPS, size=BEFORE_SIZE) as rec:
 
@@ -81,9 +99,11 @@ def before(scn: Scenario, out: Path, budget: float, steps: int) -> dict:
             if time.perf_counter() - t0 > budget:
                 raise StopRequested
             rec(s)
+            last[:] = [s]
             done += 1
 
-        result = run_coverage(scn, on_snapshot=sink, every=BEFORE_EVERY)
+        progress = old_caption_coverage(scn, last)
+        result = run_coverage(scn, on_snapshot=sink, every=BEFORE_EVERY, progress=progress)
         rec.finish(result.final, hold=round(BEFORE_HOLD_S * FPS))
     render_png(scn, result.final, out.with_suffix(".png"), size=BEFORE_SIZE)
     wall = time.perf_counter() - t0

@@ -22,6 +22,7 @@ __all__ = [
     "MAX_SAMPLES",
     "Bounds",
     "CoverageReport",
+    "CoverageTracker",
     "all_inside",
     "area_bound",
     "bounds",
@@ -222,6 +223,39 @@ def coverage_fraction(scn: Scenario, positions: Any, resolution: float | None = 
     MAX_SAMPLES=250k cells).
     """
     return coverage_report(scn, positions, resolution).fraction
+
+
+class CoverageTracker:
+    """Coverage so far, robot by robot: each robot added marks the samples within r_v of it that
+    it sees past the walls. The same sight rule as :func:`coverage_fraction`, for a live
+    caption: adding a robot costs the samples around it, not the whole floor."""
+
+    def __init__(self, scn: Scenario, resolution: float | None = None) -> None:
+        self.r_v = scn.robot.visibility
+        self.samples, self.cell = sample_grid(free_space(scn), resolution if resolution else self.r_v / 25)
+        self.seen = np.zeros(len(self.samples), dtype=bool)
+        self._tree = cKDTree(self.samples) if len(self.samples) else None
+        self._a, self._b = _walls_array(scn)
+
+    def add(self, position: tuple[float, float]) -> None:
+        """A robot at ``position``: what it sees is covered from now on."""
+        if self._tree is None:
+            return
+        idx = np.asarray(self._tree.query_ball_point(position, self.r_v), dtype=np.int64)
+        idx = idx[~self.seen[idx]]
+        if not idx.size:
+            return
+        p = np.asarray(position, dtype=float).reshape(1, 2)
+        a, b = self._a, self._b
+        if len(a):  # only walls within r_v can block a sight line of length <= r_v
+            near = _point_segment_distances(p, a, b)[0] <= self.r_v
+            a, b = a[near], b[near]
+        ok = ~_blocked(self.samples[idx], np.repeat(p, idx.size, axis=0), a, b)
+        self.seen[idx[ok]] = True
+
+    @property
+    def fraction(self) -> float:
+        return float(self.seen.mean()) if self.seen.size else 0.0
 
 
 def uncovered_points(scn: Scenario, positions: Any, resolution: float | None = None) -> np.ndarray:

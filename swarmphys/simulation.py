@@ -86,7 +86,8 @@ class Simulation:
         self.planner = CoveragePlanner(cov.rules, cov.directions, cov.seed, incremental)
         self.on_snapshot = on_snapshot
         self.every = max(1, int(every))
-        self.live_coverage = live_coverage
+        # the caption's coverage so far, robot by robot (the final metric is computed afresh)
+        self._live = metrics.CoverageTracker(scn, scn.robot.visibility / 8) if live_coverage else None
         self.controller = Controller(self.world, self.disc, scn.robot.visibility, hook=self._after_step)
         self.robot_at: dict[int, int] = {}  # slot -> robot id
         self.slot_of: dict[int, int] = {}  # robot id -> slot
@@ -107,6 +108,7 @@ class Simulation:
             self._assign(slot, rid)
             self.bases[slot] = p
         self._observe(list(self.bases))
+        self._track(list(self.bases))
 
     # -- bookkeeping ---------------------------------------------------------------------------
     def _spawn(self, p: tuple[float, float], base: bool = False) -> int:
@@ -142,6 +144,12 @@ class Simulation:
         self.planner.observe(views)
         self.timers.sensing += t1 - t0
         self.timers.planner += time.perf_counter() - t1
+
+    def _track(self, slots: list[int]) -> None:
+        if self._live is not None:
+            for s in slots:
+                self._live.add(self.slot_pos[s])
+            self._coverage_now = self._live.fraction
 
     def _after_step(self) -> None:
         if self.on_snapshot is not None and self.world.steps % self.every == 0:
@@ -188,11 +196,7 @@ class Simulation:
         self.moving = set()
         self.just_placed = driver
         self._observe(changed)
-        if self.live_coverage and (len(self.robot_at) < 500 or len(self.robot_at) % 25 == 0):
-            pos = np.array([self.world.position(r) for r in self.robot_at.values()])
-            self._coverage_now = metrics.coverage_fraction(
-                self.scn, pos, resolution=self.scn.robot.visibility / 8
-            )
+        self._track(changed)
         if outcome.wall_touches and self.planner.rules == "thesis":
             self.planner.record_walls(new_slot, outcome.wall_touches)
         return True

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from shapely.geometry import Point, box
 
 from swarmphys.metrics import (
+    CoverageTracker,
     all_inside,
     area_bound,
     bounds,
@@ -198,3 +199,29 @@ def test_all_inside():
     assert all_inside(scn, [(1, 1), (9, 9)])
     assert not all_inside(scn, [(1, 1), (5, 5)])
     assert not all_inside(scn, [(11, 1)])
+
+
+_WALLED = Scenario(
+    name="walled",
+    boundary=((0, 0), (20, 0), (20, 12), (0, 12)),
+    base_stations=((2, 2),),
+    robot=RobotSpec(0.2, 3.0),
+    obstacles=(((6, 3), (9, 3), (9, 6), (6, 6)),),
+    barriers=(((12, 0), (12, 8)), ((14, 12), (16, 5))),
+)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    pts=st.lists(st.tuples(st.floats(0.1, 19.9), st.floats(0.1, 11.9)), min_size=1, max_size=30),
+    cell=st.sampled_from([0.25, 0.4, 0.7]),
+)
+def test_coverage_tracker_matches_coverage_report(pts, cell) -> None:
+    """Robot by robot, the tracker sees exactly the samples the whole-floor computation sees."""
+    t = CoverageTracker(_WALLED, cell)
+    for p in pts:
+        t.add(p)
+    rep = coverage_report(_WALLED, np.array(pts), cell)
+    assert len(t.samples) == rep.n_samples
+    assert {tuple(q) for q in t.samples[~t.seen]} == {tuple(q) for q in rep.uncovered}
+    assert t.fraction == pytest.approx(rep.fraction, abs=1e-12)

@@ -7,6 +7,7 @@ import os
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
+import itertools
 import json
 from pathlib import Path
 
@@ -128,3 +129,14 @@ def test_video_lasts_the_duration_and_the_state_is_the_same(tmp_path: Path) -> N
     with Image.open(tmp_path / "a.png") as im:
         assert im.size == (w, h)
         assert np.asarray(im).shape[:2] == (h, w)
+
+
+def test_live_coverage_in_the_caption_grows_to_the_final_figure() -> None:
+    """The caption's coverage so far never falls and ends at the run's coverage (the live one
+    is sampled on a coarser grid, r_v / 8 against r_v / 25)."""
+    shown: list[float] = []
+    result = swarmphys.run_coverage(
+        load_scenario("sb"), on_snapshot=lambda s: shown.append(s.coverage), every=50
+    )
+    assert len(shown) > 20 and all(b >= a for a, b in itertools.pairwise(shown))
+    assert shown[0] < 0.2 and abs(shown[-1] - result.metrics["coverage_fraction"]) < 0.02

@@ -240,3 +240,15 @@ def test_save_png_array(tmp_path):
     save_png(a, tmp_path / "a.png")
     with Image.open(tmp_path / "a.png") as im:
         assert im.size == (30, 20) and im.convert("RGB").getpixel((5, 5)) == (200, 0, 0)
+
+
+def test_caption_shows_the_clock_speed_up():
+    """A frame every 10 steps of 1/30 s at 30 frames/s: the clock runs 10x real time."""
+    from swarmphys.render.draw import speed_label
+    from swarmphys.render.plan import clock_speedup
+
+    assert clock_speedup(10, 30.0) == pytest.approx(10.0)
+    assert [speed_label(v) for v in (40.0, 10.0, 2.5, 0.5)] == ["x40", "x10", "x2.5", "x0.5"]
+    r = FrameRenderer(make_scenario(), size=SIZE, speedup=clock_speedup(120, 10.0))
+    assert "t 0.1 s x40" in r.caption_text(make_snapshot())
+    assert " x" not in FrameRenderer(make_scenario(), size=SIZE).caption_text(make_snapshot())
