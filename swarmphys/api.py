@@ -19,6 +19,7 @@ from .render.plan import DEFAULT_DURATION, FramePlan, clock_speedup, fit_size, f
 from .scenario import Scenario, load_scenario
 from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
+from .world import DT
 
 __all__ = ["count_steps", "plan_frames", "render_png", "run"]
 
@@ -26,10 +27,12 @@ __all__ = ["count_steps", "plan_frames", "render_png", "run"]
 def count_steps(
     scn: Scenario, *, incremental: bool = True, progress: Callable[[int, int], None] | None = None
 ) -> tuple[int, ...]:
-    """Physics steps of each phase of a run (coverage; dispatch adds its own), from a headless
-    run: a run is a pure function of scenario and seed, and ~50x cheaper without frames."""
+    """Physics steps of each phase of a run, from a headless run (a run is a pure function of
+    scenario and seed, and much cheaper without frames): coverage, then each drive of the
+    dispatch phase (its frames count from 0 again; it lasts ``time_s`` of simulated time)."""
     result = run_coverage(scn, incremental=incremental, progress=progress)
-    return (int(result.metrics["physics_steps"]),)
+    drives = [round(e["time_s"] / DT) for e in (result.dispatch or {}).get("events", [])]
+    return (int(result.metrics["physics_steps"]), *drives)
 
 
 def plan_frames(
@@ -41,9 +44,10 @@ def plan_frames(
     progress: Callable[[int, int], None] | None = None,
 ) -> FramePlan:
     """The stride that gives about ``duration`` seconds of frames at ``fps``, from the physics
-    steps that a headless pass counts (the rendered run then takes exactly as many)."""
+    steps that a headless pass counts (the rendered run then takes exactly as many); each event
+    adds one still (its outcome)."""
     steps = count_steps(scn, incremental=incremental, progress=progress)
-    return frame_plan(steps, fps=fps, duration=duration)
+    return frame_plan(steps, fps=fps, duration=duration, stills=len(scn.events))
 
 
 def run(
@@ -62,8 +66,10 @@ def run(
     **overrides: Any,
 ) -> CoverageResult:
     """Run coverage of a scenario (path, bundled name or Scenario) with overrides such as
-    seed=, radius=, visibility=, rules=, max_robots=; optionally write a video (.mp4/.gif,
-    with a PNG of the final network beside it), a PNG alone, and the state file.
+    seed=, radius=, visibility=, rules=, max_robots=, events=[EventSpec, ...] (replaces the
+    file's), dispatch={"law": "rough", ...}; then the dispatch phase when there are events.
+    Optionally write a video (.mp4/.gif, with a PNG of the last frame beside it), a PNG alone,
+    and the state file.
 
     Frames (video or ``on_snapshot``) come every ``every`` physics steps; by default every
     so many that the video lasts about ``duration`` seconds at ``fps`` (:func:`plan_frames`),
@@ -100,11 +106,12 @@ def run(
             result = run_coverage(
                 scn, on_snapshot=sink, every=every, progress=progress, incremental=incremental
             )
-            rec.finish(result.final, hold=hold_frames(fps))
+            rec.finish(result.last or result.final, hold=hold_frames(fps))
         png = png or Path(video).with_suffix(".png")
-    if png is not None and result.final is not None:
+    last = result.last or result.final  # the end of the dispatch phase when events ran
+    if png is not None and last is not None:
         assert frame_size is not None
-        render_png(scn, result.final, png, size=frame_size)
+        render_png(scn, last, png, size=frame_size)
     if state is not None:
         from .state import write_state
 

@@ -140,3 +140,20 @@ def test_live_coverage_in_the_caption_grows_to_the_final_figure() -> None:
     )
     assert len(shown) > 20 and all(b >= a for a, b in itertools.pairwise(shown))
     assert shown[0] < 0.2 and abs(shown[-1] - result.metrics["coverage_fraction"]) < 0.02
+
+
+def test_the_dispatch_phase_is_counted_in_the_plan(tmp_path: Path) -> None:
+    """With an event, the headless pass counts the coverage steps and the drive's steps (and the
+    event's one still): the video holds exactly the planned frames, then 2 s of the end."""
+    from swarmphys.api import count_steps, plan_frames
+    from swarmphys.scenario import EventSpec
+
+    scn = load_scenario("rect-25x20").with_overrides(events=(EventSpec((20, 10), lam=0.1, threshold=0.0005),))
+    steps = count_steps(scn)
+    assert len(steps) == 2 and steps[1] > 0  # coverage, then one drive
+    plan = plan_frames(scn, fps=10, duration=4)
+    assert plan.frames == steps[0] // plan.stride + steps[1] // plan.stride + 1
+    result = swarmphys.run(scn, video=tmp_path / "e.mp4", fps=10, duration=4)
+    assert result.dispatch["events"][0]["status"] == "dispatched"
+    frames, _ = imageio_ffmpeg.count_frames_and_secs(str(tmp_path / "e.mp4"))
+    assert frames == plan.frames + 20

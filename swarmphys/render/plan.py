@@ -69,25 +69,36 @@ class FramePlan:
 
 
 def frame_plan(
-    phase_steps: Sequence[int], *, fps: float, duration: float = DEFAULT_DURATION, every: int | None = None
+    phase_steps: Sequence[int],
+    *,
+    fps: float,
+    duration: float = DEFAULT_DURATION,
+    every: int | None = None,
+    stills: int = 0,
 ) -> FramePlan:
-    """The stride that makes the phases (physics steps of coverage, dispatch, ...) last about
-    ``duration`` seconds of video at ``fps``; ``every`` (a fixed stride) wins when given.
+    """The stride that makes the phases (physics steps of coverage, of each dispatch drive, ...)
+    last about ``duration`` seconds of video at ``fps``; ``every`` (a fixed stride) wins.
 
-    A run takes a snapshot when its step counter is a multiple of the stride, so it gives
-    ``sum(phase_steps) // stride`` frames; the stride is the one whose frame count is nearest
-    ``duration * fps`` (frames fall as the stride grows, so it is floor or ceil of
+    Each phase takes a snapshot when its own step counter is a multiple of the stride, so the
+    run gives ``sum(steps // stride) + stills`` frames (``stills``: frames that come whatever
+    the stride, one per event of the dispatch phase). The stride is the one whose frame count
+    is nearest ``duration * fps`` (frames fall as the stride grows, so it is floor or ceil of
     steps / target). It is at least 1: a run shorter than ``duration`` at one frame per step
     gives a shorter video rather than a slow-motion one.
     """
-    total = int(sum(phase_steps))
+    steps = [int(p) for p in phase_steps]
+    total = sum(steps)
+
+    def frames(k: int) -> int:
+        return sum(p // k for p in steps) + stills
+
     if every is None:
         target = max(1.0, duration * fps)
         lo = max(1, int(total // target))
-        stride = min((lo, lo + 1), key=lambda k: (abs(total // k - target), k))
+        stride = min((lo, lo + 1), key=lambda k: (abs(frames(k) - target), k))
     else:
         stride = max(1, int(every))
-    return FramePlan(total, stride, total // stride, hold_frames(fps), float(fps), clock_speedup(stride, fps))
+    return FramePlan(total, stride, frames(stride), hold_frames(fps), float(fps), clock_speedup(stride, fps))
 
 
 def _extent(scn: Scenario) -> tuple[float, float]:
