@@ -293,3 +293,18 @@ def test_view_bad_state_file_exits_2(tmp_path, capsys, content, needle) -> None:
     err = capsys.readouterr().err
     assert f"{bad}: {needle}" in err and len(err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_q_during_dispatch_keeps_the_coverage_and_marks_the_dispatch_stopped(
+    dummy_display, tmp_path, monkeypatch
+) -> None:
+    """rect-25x20 covers in 1822 steps: 30 frames at a stride of 60; the event's drive then
+    takes 72 steps, one frame: q there stops the dispatch phase, not the coverage."""
+    monkeypatch.setenv(VIEW_DRIVER_ENV, "dummy")
+    state = tmp_path / "s.json"
+    post(SPACE, *[DOT] * 30, Q)
+    argv = ["run", "--view", "--no-video", "--every", "60", "--event", "20,10,0.1", "--state", str(state)]
+    assert main([*argv, "--quiet"]) == 1
+    data = json.loads(state.read_text())
+    assert data["metrics"]["complete"] and data["metrics"]["physics_steps"] == 1822
+    assert data["dispatch"]["stopped"] == "stopped by the user"
