@@ -21,7 +21,7 @@ from .simulation import CoverageResult, run_coverage
 from .snapshot import Snapshot
 from .world import DT
 
-__all__ = ["count_steps", "plan_frames", "render_png", "run"]
+__all__ = ["count_steps", "plan_frames", "render_png", "render_voronoi_png", "run", "voronoi_png_path"]
 
 
 def count_steps(
@@ -68,7 +68,8 @@ def run(
     """Run coverage of a scenario (path, bundled name or Scenario) with overrides such as
     seed=, radius=, visibility=, rules=, max_robots=, events=[EventSpec, ...] (replaces the
     file's), dispatch={"law": "rough", ...}; then the dispatch phase when there are events.
-    Optionally write a video (.mp4/.gif, with a PNG of the last frame beside it), a PNG alone,
+    Optionally write a video (.mp4/.gif, with a PNG of the last frame and
+    `<video name>-voronoi.png`, the Voronoi partition of the covered network, beside it), a PNG alone,
     and the state file.
 
     Frames (video or ``on_snapshot``) come every ``every`` physics steps; by default every
@@ -108,6 +109,8 @@ def run(
             )
             rec.finish(result.last or result.final, hold=hold_frames(fps))
         png = png or Path(video).with_suffix(".png")
+        if result.final is not None:
+            render_voronoi_png(scn, result.final, voronoi_png_path(video), size=frame_size)
     last = result.last or result.final  # the end of the dispatch phase when events ran
     if png is not None and last is not None:
         assert frame_size is not None
@@ -127,3 +130,21 @@ def render_png(
     from .render import render_png as _render_png
 
     return _render_png(scn, snapshot, path, size=size)
+
+
+def voronoi_png_path(video: str | os.PathLike[str]) -> Path:
+    """Where the Voronoi picture of a run goes: `<video name>-voronoi.png` beside the video."""
+    v = Path(video)
+    return v.with_name(f"{v.stem}-voronoi.png")
+
+
+def render_voronoi_png(
+    scn: Scenario, snapshot: Snapshot, path: str | os.PathLike[str], size: tuple[int, int] = (960, 720)
+) -> Path:
+    """A PNG of the Voronoi partition (clipped to free space) of the alive robots of a snapshot."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    from .render.voronoi_png import render_voronoi_png as _render
+    from .voronoi import voronoi_cells
+
+    alive = snapshot.positions[snapshot.alive.astype(bool)]
+    return _render(scn, snapshot, voronoi_cells(scn, alive), path, size=size)

@@ -69,7 +69,9 @@ def test_gif_and_png_written(tmp_path: Path) -> None:
         # the default box 960 x 720 cut to the 25 x 20 room's aspect: the height is the limit
         w, h = im.size
         assert h == 720 and w % 16 == 0 and 25 / 20 * (h - 100) < w < 960
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.gif", "run.png"]
+    with Image.open(tmp_path / "run-voronoi.png") as im:  # the Voronoi partition beside the video
+        assert im.size == (w, h)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run-voronoi.png", "run.gif", "run.png"]
 
 
 def test_scenarios_lists_bundled(capsys) -> None:

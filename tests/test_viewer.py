@@ -196,7 +196,7 @@ def test_q_ends_the_run_with_a_valid_state_and_partial_video(dummy_display, tmp_
     assert all(a in ids and b in ids for a, b in data["edges"])
     frames, _ = imageio_ffmpeg.count_frames_and_secs(str(video))
     assert frames == 31 + 60  # 31 frames of the run, the end held 2 s at 30 frames/s
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json", "v.mp4", "v.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json", "v-voronoi.png", "v.mp4", "v.png"]
 
 
 def test_same_state_with_and_without_the_window(dummy_display, tmp_path, monkeypatch) -> None:
