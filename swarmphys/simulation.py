@@ -23,10 +23,12 @@ from .controller import Controller
 from .outcome import analyse
 from .scenario import Scenario
 from .sensing import Camera
-from .snapshot import Snapshot
+from .snapshot import Snapshot, StopRequested
 from .world import World
 
-__all__ = ["CoverageResult", "Robot", "Simulation", "run_coverage"]
+__all__ = ["STOPPED", "CoverageResult", "Robot", "Simulation", "run_coverage"]
+
+STOPPED = "stopped by the user"  # incomplete_reason of a run a snapshot sink ended (StopRequested)
 
 
 @dataclass(frozen=True)
@@ -56,8 +58,15 @@ class CoverageResult:
         return bool(self.metrics["complete"])
 
     @property
+    def stopped(self) -> bool:
+        """The user ended the run (the live window's q) during coverage or dispatch."""
+        return self.metrics["incomplete_reason"] == STOPPED or bool((self.dispatch or {}).get("stopped"))
+
+    @property
     def events_handled(self) -> bool:
         """Every event was dispatched and every car reached its target (True without events)."""
+        if self.stopped:
+            return False
         events = (self.dispatch or {}).get("events", [])
         return all(e["status"] == "dispatched" and all(e["reached"].values()) for e in events)
 
@@ -93,7 +102,8 @@ class Simulation:
         self.planner = CoveragePlanner(cov.rules, cov.directions, cov.seed, incremental)
         self.on_snapshot = on_snapshot
         self.every = max(1, int(every))
-        self.live_coverage = live_coverage
+        # the caption's coverage so far, robot by robot (the final metric is computed afresh)
+        self._live = metrics.CoverageTracker(scn, scn.robot.visibility / 8) if live_coverage else None
         self.controller = Controller(self.world, self.disc, scn.robot.visibility, hook=self._after_step)
         self.robot_at: dict[int, int] = {}  # slot -> robot id
         self.slot_of: dict[int, int] = {}  # robot id -> slot
@@ -114,6 +124,7 @@ class Simulation:
             self._assign(slot, rid)
             self.bases[slot] = p
         self._observe(list(self.bases))
+        self._track(list(self.bases))
 
     # -- bookkeeping ---------------------------------------------------------------------------
     def _spawn(self, p: tuple[float, float], base: bool = False) -> int:
@@ -149,6 +160,12 @@ class Simulation:
         self.planner.observe(views)
         self.timers.sensing += t1 - t0
         self.timers.planner += time.perf_counter() - t1
+
+    def _track(self, slots: list[int]) -> None:
+        if self._live is not None:
+            for s in slots:
+                self._live.add(self.slot_pos[s])
+            self._coverage_now = self._live.fraction
 
     def _after_step(self) -> None:
         if self.on_snapshot is not None and self.world.steps % self.every == 0:
@@ -195,11 +212,7 @@ class Simulation:
         self.moving = set()
         self.just_placed = driver
         self._observe(changed)
-        if self.live_coverage and (len(self.robot_at) < 500 or len(self.robot_at) % 25 == 0):
-            pos = np.array([self.world.position(r) for r in self.robot_at.values()])
-            self._coverage_now = metrics.coverage_fraction(
-                self.scn, pos, resolution=self.scn.robot.visibility / 8
-            )
+        self._track(changed)
         if outcome.wall_touches and self.planner.rules == "thesis":
             self.planner.record_walls(new_slot, outcome.wall_touches)
         return True
@@ -270,6 +283,14 @@ class Simulation:
             caption=caption,
         )
 
+    def recall_in_flight(self) -> None:
+        """Take robots that hold no slot yet (a test drive or a newcomer cut short) out of the
+        world, so a run stopped mid-cycle ends with the network as it stands."""
+        for rid in sorted(set(self.world.robot_ids()) - self.slot_of.keys()):
+            self.world.remove_robot(rid)
+            self.deployed -= 1
+        self.moving = set()
+
     def placed_robots(self) -> list[int]:
         return sorted(self.robot_at.values())
 
@@ -313,7 +334,12 @@ def run_coverage(
         if sim.planner.cycle > cycle_cap:
             reason = f"cycle limit ({cycle_cap}) reached"
             break
-        sim.cycle(exp)
+        try:
+            sim.cycle(exp)
+        except StopRequested:  # the live window's q: end here, outputs written as for any end
+            sim.recall_in_flight()
+            reason = STOPPED
+            break
         if progress is not None:
             progress(len(sim.robot_at), sim.planner.open_items())
     wall = time.perf_counter() - t_start
@@ -322,7 +348,11 @@ def run_coverage(
         from .dispatch import Dispatcher
 
         phase = Dispatcher(sim, result.edges, on_snapshot=on_snapshot, every=every)
-        result = replace(result, dispatch=phase.run(scn.events), last=phase.final_snapshot())
+        try:
+            part = phase.run(scn.events)
+        except StopRequested:  # q in the live window: the events handled so far, and why no more
+            part = {"events": phase.entries, "stopped": STOPPED}
+        result = replace(result, dispatch=part, last=phase.final_snapshot())
     return result
 
 
