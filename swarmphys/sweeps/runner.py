@@ -54,7 +54,7 @@ class Plan:
     resume: bool
     run_timeout: float | None
     video_every: int | None
-    video_steps: int
+    video_steps: int | None
 
     def specs(self, cells: Sequence[Cell]) -> list[RunSpec]:
         params = dict(self.grid.params)
@@ -167,7 +167,7 @@ def plan_sweep(
     resume: bool = False,
     run_timeout: float | None = None,
     video_every: int | None = None,
-    video_steps: int = 8,
+    video_steps: int | None = None,
 ) -> Plan:
     """Check everything about a sweep before anything runs (raises ScenarioError, GridError or
     SweepError with one line), and prepare DIR."""
@@ -279,7 +279,7 @@ def sweep(
     resume: bool = False,
     run_timeout: float | None = None,
     video_every: int | None = None,
-    video_steps: int = 8,
+    video_steps: int | None = None,
     plots: bool = True,
     progress: bool = True,
 ) -> pd.DataFrame:
@@ -289,7 +289,8 @@ def sweep(
     scenario parameters ("coverage.rules", "coverage.p_failure", ...) to their values; seeds is a
     count (seeds 1..N) or a list. Runs go to a LocalCluster of `workers` processes (default: one
     per core) or to the Dask scheduler at `scheduler`. DIR (`out`, default sweep-<name>) receives
-    results.csv, sweep.json, runs/<run_id>.json, videos/ and the plots. The frame has one row per
+    results.csv, sweep.json, runs/<run_id>.json, videos/ (a GIF of every `video_every`-th cell,
+    `video_steps` physics steps a frame, default the video plan's) and the plots. The frame has one row per
     run in grid order; `df.attrs` holds "ran" (runs executed now), "kept" (rows already in DIR)
     and "plots" (paths written).
     """

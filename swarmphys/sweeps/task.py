@@ -50,7 +50,7 @@ class RunSpec:
     run_id: str
     timeout: float | None = None  # seconds, None for no limit
     video: bool = False  # also render a GIF of the run
-    video_every: int = 8  # physics steps per video frame
+    video_every: int | None = None  # physics steps per video frame; None: the video plan's choice
 
 
 @dataclass(frozen=True)
@@ -109,7 +109,7 @@ def _seed_override(spec: RunSpec) -> list[tuple[Param, Value]]:
     return [(Param("seed", "coverage", "seed", int), spec.seed)]
 
 
-def _gif(scn: Scenario, every: int) -> tuple[bytes | None, str]:
+def _gif(scn: Scenario, every: int | None) -> tuple[bytes | None, str]:
     """The same run again (same seed, same run), recorded as a GIF in a private temporary folder;
     returns its bytes and the `video` column (filled in by the driver, or why there is no GIF).
 
