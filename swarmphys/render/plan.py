@@ -82,9 +82,9 @@ def frame_plan(
     Each phase takes a snapshot when its own step counter is a multiple of the stride, so the
     run gives ``sum(steps // stride) + stills`` frames (``stills``: frames that come whatever
     the stride, one per event of the dispatch phase). The stride is the one whose frame count
-    is nearest ``duration * fps`` (frames fall as the stride grows, so it is floor or ceil of
-    steps / target). It is at least 1: a run shorter than ``duration`` at one frame per step
-    gives a shorter video rather than a slow-motion one.
+    is nearest ``duration * fps`` (frames fall as the stride grows, so it is the largest stride
+    that reaches the target or the one after it). It is at least 1: a run shorter than
+    ``duration`` at one frame per step gives a shorter video rather than a slow-motion one.
     """
     steps = [int(p) for p in phase_steps]
     total = sum(steps)
@@ -94,7 +94,16 @@ def frame_plan(
 
     if every is None:
         target = max(1.0, duration * fps)
-        lo = max(1, int(total // target))
+        # frames(k) never grows with k: find the largest stride that still gives at least
+        # `target` frames by bisection; the best stride is it or the next one. (steps / target
+        # rounded is not enough: 1098 steps for 28.875 frames wants stride 37, not 38 or 39.)
+        lo, hi = 1, max(1, total)
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            if frames(mid) >= target:
+                lo = mid
+            else:
+                hi = mid - 1
         stride = min((lo, lo + 1), key=lambda k: (abs(frames(k) - target), k))
     else:
         stride = max(1, int(every))
