@@ -91,6 +91,9 @@ def summary_line(
         parts.append(cert)
     parts.append(f"{m['steps']} cycles, {m['physics_steps']} physics steps, {m['wall_time_s']:.2f} s")
     parts += [_event_clause(e) for e in (dispatch or {}).get("events", [])]
+    stopped = (dispatch or {}).get("stopped")
+    if stopped:
+        parts.append(f"dispatch {stopped}")
     if video:
         parts.append(f"video {video}")
     return "; ".join(parts)
