@@ -50,7 +50,7 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
         (["--out", "nowhere/run.mp4"], "does not exist"),
         (["--state", "."], "is a folder"),
         (["--every", "0"], "--every must be >= 1"),
-        (["--fps", "0"], "--fps > 0"),
+        (["--fps", "0"], "--fps and --duration > 0"),
         (["--max-robots", "0"], "coverage.max_robots: must be at least 1, got 0"),
         (["--seed", "-1"], "coverage.seed: must be at least 0, got -1"),
     ],

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import random
 import signal
 import subprocess
 import sys
@@ -31,6 +32,19 @@ base_stations = [[5.0, 4.0]]
 radius = 0.1
 visibility = 3.0
 """
+
+
+@pytest.fixture(autouse=True)
+def _dask_leaves_no_trace():
+    """Dask's LocalCluster and client, run in this process, set thread and hash-seed variables in
+    os.environ (MALLOC_TRIM_THRESHOLD_, OMP_NUM_THREADS, PYTHONHASHSEED, ...) and draw from the
+    global `random`; put both back so later tests, and the processes they start, do not inherit
+    them (tests/conftest.py checks)."""
+    env, state = dict(os.environ), random.getstate()
+    yield
+    os.environ.clear()
+    os.environ.update(env)
+    random.setstate(state)
 
 
 @pytest.fixture
