@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import settings
 
 ROOT = Path(__file__).resolve().parent.parent
 # Folders whose files a test could leave behind by writing to a relative path; caches excluded.
@@ -18,6 +19,13 @@ _WATCHED = (ROOT, ROOT / "tests", ROOT / "tests" / "floors", ROOT / "swarmphys",
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # no display: pygame renders off-screen
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+# The suite is reproducible: hypothesis draws the same examples on every run and machine, so CI
+# never fails on an example a previous run did not see. Explore new examples on purpose with
+# `bash scripts/test.sh --hypothesis-profile=explore` (random, more of them).
+settings.register_profile("default", derandomize=True, deadline=None, print_blob=True)
+settings.register_profile("explore", derandomize=False, deadline=None, print_blob=True, max_examples=200)
+settings.load_profile("default")
 
 
 def _env() -> dict[str, str]:
