@@ -61,6 +61,17 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument("--visibility", type=float, help="visibility r_v")
     run.add_argument("--max-robots", type=int, help="robots the base stations can emit in all")
     run.add_argument("--rules", choices=("swarmphys", "thesis"), help="deployment rules")
+    run.add_argument("--p-rim", type=float, help="probability of removing a redundant robot a cycle")
+    run.add_argument("--p-failure", type=float, help="probability that a random robot fails per cycle")
+    run.add_argument("--placement-noise", type=float, help="r_p: standard deviation of placement error")
+    run.add_argument("--bearing-noise", type=float, help="standard deviation of every bearing, radians")
+    run.add_argument("--full-check-every", type=int, help="cycles between whole-graph fence checks")
+    for flag, what in (
+        ("frontier-only", "fictitious exceptions skip the fence test (forgetting factor, 8.1.4)"),
+        ("parallel-bases", "base stations deploy in the same step (8.1.5)"),
+        ("relax-junction", "relax the mesh where two base stations' networks meet"),
+    ):
+        run.add_argument(f"--{flag}", action=argparse.BooleanOptionalAction, default=None, help=what)
     run.add_argument("--every", type=int, default=4, help="a video frame every K physics steps (default 4)")
     run.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
     run.add_argument("--no-video", action="store_true", help="write no video (and no PNG)")
@@ -102,6 +113,23 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
     return out
 
 
+_COVERAGE_OPTIONS = (
+    "p_rim",
+    "p_failure",
+    "placement_noise",
+    "bearing_noise",
+    "full_check_every",
+    "frontier_only",
+    "parallel_bases",
+    "relax_junction",
+)
+
+
+def _coverage_overrides(a: argparse.Namespace) -> dict[str, object]:
+    """The [coverage] keys given on the command line (unset options are None and ignored)."""
+    return {k: getattr(a, k) for k in _COVERAGE_OPTIONS}
+
+
 def _cmd_run(a: argparse.Namespace) -> int:
     from .api import run
 
@@ -114,6 +142,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
         visibility=a.visibility,
         max_robots=a.max_robots,
         rules=a.rules,
+        **_coverage_overrides(a),
     )
     out = _check_out(a.out, scn.name, a.no_video)
     if a.state:

@@ -12,6 +12,9 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
+import numpy as np
+from scipy.spatial import cKDTree
+
 from .algorithms.placement import ApexDrive, BisectorDrive, Drive, RayDrive, RaysMeet
 from .bodies.disc import DiscRobot
 from .world import World
@@ -27,6 +30,7 @@ class DriveResult:
     status: str  # arrived | wall | robot | sight | stuck (see Controller.test_drive)
     travelled: float  # straight-line displacement from the start (odometry)
     wall_sensors: tuple[int, ...]  # indices of touch sensors that hit a wall
+    touched: tuple[int, ...] = ()  # ids of the robots it touched (a touched robot can be asked who it is)
 
 
 def _unit(a: Point, b: Point) -> tuple[float, float, float]:
@@ -63,6 +67,7 @@ class Controller:
         self.reach = margin * visibility
         self.hook = hook or (lambda: None)
         self.tolerance = 0.02 * robot.radius
+        self._round_side: dict[tuple[int, int], int] = {}  # (robot, body it goes round) -> side
 
     # -- goals ------------------------------------------------------------------------------
     def goal(self, drive: Drive, where: Mapping[int, Point], heading: Mapping[int, float]) -> Point:
@@ -128,6 +133,7 @@ class Controller:
         limit = max_steps or self._step_budget(start, target)
         status = "stuck"
         walls: tuple[int, ...] = ()
+        touched: tuple[int, ...] = ()
         best, since = math.inf, 0
         for _ in range(limit):
             p = w.position(rid)
@@ -146,6 +152,7 @@ class Controller:
             if press is not None and math.hypot(*w.velocity(rid)) < 0.05 * math.hypot(*v):
                 status = press.kind  # pushing against something it already touches
                 walls = (press.sensor,) if press.kind == "wall" else ()
+                touched = (press.other,) if press.kind == "robot" else ()
                 break
             if release is not None and math.dist(p, release) > 2.2 * self.robot.radius:
                 w.set_passes_bases(rid, False)
@@ -155,6 +162,7 @@ class Controller:
             hits = [t for t in w.drain_touches() if t.robot == rid]
             if hits:
                 walls = tuple(t.sensor for t in hits if t.kind == "wall")
+                touched = tuple(t.other for t in hits if t.kind == "robot")
                 if math.dist(w.position(rid), target) <= 0.25 * self.robot.radius:
                     status = "arrived"  # touched something just as it reached its goal
                 else:
@@ -167,18 +175,23 @@ class Controller:
         w.set_driven(rid, False)
         resting = tuple(t.sensor for t in w.touching_walls(rid))
         walls = tuple(sorted(set(walls) | set(resting)))
-        return DriveResult(status, math.dist(start, w.position(rid)), walls)
+        return DriveResult(status, math.dist(start, w.position(rid)), walls, touched)
 
     def move_all(
-        self, targets: Mapping[int, Point], release: Mapping[int, Point] | None = None
+        self,
+        targets: Mapping[int, Point],
+        release: Mapping[int, Point] | None = None,
+        avoid: bool = False,
     ) -> dict[int, bool]:
         """Drive several robots at once to their targets (the push along a path); returns which
-        arrived. A robot in `release` leaves its base station's collision group once clear of it."""
+        arrived. A robot in `release` leaves its base station's collision group once clear of it.
+        With `avoid`, a robot blocked head-on by a resting body goes round it (dead bodies)."""
         w = self.world
         active = dict(targets)
         for rid in active:
             w.set_driven(rid, True)
         release = dict(release or {})
+        self._round_side.clear()
         arrived = {rid: False for rid in targets}
         progress = {rid: (math.inf, 0) for rid in targets}
         budget = max((self._step_budget(w.position(r), t) for r, t in targets.items()), default=0)
@@ -198,11 +211,13 @@ class Controller:
                     w.set_driven(rid, False)
                     del active[rid]
                     continue
-                w.set_velocity(rid, *self.robot.velocity_toward(p, tgt, w.dt))
+                self._command(rid, p, tgt, active if avoid else None)
                 if rid in release and math.dist(p, release[rid]) > 2.2 * self.robot.radius:
                     w.set_passes_bases(rid, False)
                     del release[rid]
             if active:
+                if self.robot.fast:
+                    self._keep_apart(list(active))
                 w.step()
                 self.hook()
         for rid in active:
@@ -212,6 +227,92 @@ class Controller:
                 w.set_passes_bases(rid, False)
         w.drain_touches()
         return arrived
+
+    # -- going round bodies, keeping fast movers apart ---------------------------------------
+    def _command(self, rid: int, p: Point, target: Point, movers: Mapping[int, Point] | None) -> None:
+        """Velocity toward target; with `movers` given, a robot stopped head-on by a body that is
+        not moving itself turns along that body's tangent, toward the target side (a resting or
+        dead robot in the way is gone round, as a real robot steering on its touch sensors does)."""
+        w = self.world
+        v = self.robot.velocity_toward(p, target, w.dt)
+        w.set_velocity(rid, *v)
+        if movers is None:
+            return
+        press = w.pressed(rid)
+        want = math.hypot(*v)
+        if press is None or press.kind != "robot" or press.other in movers:
+            return
+        if math.hypot(*w.velocity(rid)) >= 0.5 * want:
+            return
+        c = w.position(press.other)
+        nx, ny, _ = _unit(c, p)
+        tx, ty = -ny, nx
+        side = self._round_side.get((rid, press.other))
+        if side is None:  # keep the side first chosen: no dithering in front of the body
+            side = 1 if tx * (target[0] - p[0]) + ty * (target[1] - p[1]) >= 0 else -1
+            self._round_side[(rid, press.other)] = side
+        w.set_velocity(rid, side * tx * want, side * ty * want)
+
+    def _keep_apart(self, movers: list[int]) -> None:
+        """Fast regime (a step longer than the body): cut the velocities of two movers whose
+        straight motions this step would bring them closer than 2R (a swept query only sees
+        the other mover where it stands, so two fast movers could otherwise pass through
+        each other)."""
+        if len(movers) < 2:
+            return
+        w = self.world
+        dt, two_r = w.dt, 2.0 * self.robot.radius
+        pos = np.array([w.position(r) for r in movers])
+        disp = np.array([w.velocity(r) for r in movers]) * dt
+        reach = two_r + 2.0 * self.robot.max_speed(dt) * dt
+        scale = np.ones(len(movers))
+        for a, b in cKDTree(pos).query_pairs(reach, output_type="ndarray"):
+            dp, dv = pos[b] - pos[a], disp[b] - disp[a]
+            qa, qb, qc = float(dv @ dv), 2.0 * float(dp @ dv), float(dp @ dp) - two_r * two_r
+            if qa <= 0.0 or qb >= 0.0:  # not approaching
+                continue
+            if qc <= 0.0:
+                t = 0.0  # already touching and closing in
+            else:
+                disc = qb * qb - 4.0 * qa * qc
+                if disc < 0.0:
+                    continue
+                t = (-qb - math.sqrt(disc)) / (2.0 * qa)
+                if t >= 1.0:
+                    continue
+            scale[a], scale[b] = min(scale[a], t), min(scale[b], t)
+        for k in np.flatnonzero(scale < 1.0):
+            vx, vy = disp[k] / dt * scale[k]
+            w.set_velocity(movers[k], float(vx), float(vy))
+
+    def drive_route(self, rid: int, route: list[Point], near: float) -> bool:
+        """Drive one robot through `route` (waypoints that may be other robots' places) to its
+        last point, going round the bodies in the way; a waypoint counts as passed within `near`
+        of it. Returns whether it reached the last point (a robot driving home, 8.1.3)."""
+        w = self.world
+        w.set_driven(rid, True)
+        self._round_side.clear()
+        reached = False
+        for k, point in enumerate(route):
+            last = k == len(route) - 1
+            tol = self.tolerance if last else max(near, 2.5 * self.robot.radius)
+            best, since = math.inf, 0
+            for _ in range(self._step_budget(w.position(rid), point)):
+                p = w.position(rid)
+                dist = math.dist(p, point)
+                if dist <= tol:
+                    reached = last
+                    break
+                if dist < best - 0.05 * self.robot.radius:
+                    best, since = dist, 0
+                elif (since := since + 1) > 60:
+                    break
+                self._command(rid, p, point, {})
+                w.step()
+                self.hook()
+        w.set_driven(rid, False)
+        w.drain_touches()
+        return reached
 
     def _step_budget(self, a: Point, b: Point) -> int:
         per_step = self.robot.max_speed(self.world.dt) * self.world.dt

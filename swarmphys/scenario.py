@@ -67,6 +67,11 @@ class CoverageParams:
     placement_noise: float = 0.0  # r_p (8.2)
     touch_sensors: int = 8  # N_s
     directions: int = 8  # N_a
+    bearing_noise: float = 0.0  # standard deviation of every measured bearing, radians (beyond the thesis)
+    full_check_every: int = 25  # cycles between whole-graph fence checks (8.1.4)
+    frontier_only: bool = True  # forgetting factor: fictitious exceptions skip the fence test (8.1.4)
+    parallel_bases: bool = True  # base stations deploy in the same step (8.1.5, 9.4)
+    relax_junction: bool = True  # relax the mesh where two base stations' networks meet (9.4)
 
 
 @dataclass(frozen=True)
@@ -228,6 +233,12 @@ def _integer(file: str, key: str, value: Any, minimum: int) -> int:
     return int(value)
 
 
+def _boolean(file: str, key: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ScenarioError(file, key, f"expected true or false, got {_show(value)}")
+    return value
+
+
 def _as_point(file: str, key: str, value: Any) -> Point:
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise ScenarioError(file, key, f"expected a point [x, y], got {_show(value)}")
@@ -270,7 +281,17 @@ _ROBOT_KEYS = ("radius", "visibility")
 _COVERAGE_KEYS = tuple(CoverageParams.__dataclass_fields__)
 _EVENT_KEYS = ("at", "lambda", "threshold")
 _DISPATCH_KEYS = tuple(DispatchParams.__dataclass_fields__)
-_FLOAT_KEYS = {"radius", "visibility", "p_rim", "p_failure", "placement_noise", "lambda", "threshold", "k"}
+_FLOAT_KEYS = {
+    "radius",
+    "visibility",
+    "p_rim",
+    "p_failure",
+    "placement_noise",
+    "bearing_noise",
+    "lambda",
+    "threshold",
+    "k",
+}
 
 
 def _check_keys(
@@ -387,6 +408,10 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
     _in_range(file, "coverage.placement_noise", cov.placement_noise, 0.0)
     _integer(file, "coverage.touch_sensors", cov.touch_sensors, 1)
     _integer(file, "coverage.directions", cov.directions, 4)
+    _in_range(file, "coverage.bearing_noise", cov.bearing_noise, 0.0)
+    _integer(file, "coverage.full_check_every", cov.full_check_every, 1)
+    for key in ("frontier_only", "parallel_bases", "relax_junction"):
+        _boolean(file, f"coverage.{key}", getattr(cov, key))
 
 
 def _check_events(file: str, events: tuple[EventSpec, ...]) -> None:

@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .world import World
 
 __all__ = ["Camera", "Perception", "wrap_angle"]
@@ -31,11 +33,19 @@ class Perception:
 
 
 class Camera:
-    """Bearing-only camera of range r_v: neighbours are closer than r_v with no wall between (7.2)."""
+    """Bearing-only camera of range r_v: neighbours are closer than r_v with no wall between (7.2).
 
-    def __init__(self, world: World, visibility: float) -> None:
+    With `noise` > 0 every bearing it measures gets an independent Gaussian error of that
+    standard deviation (radians), drawn from `rng`; with 0 it draws nothing and is exact.
+    """
+
+    def __init__(
+        self, world: World, visibility: float, noise: float = 0.0, rng: np.random.Generator | None = None
+    ) -> None:
         self.world = world
         self.visibility = float(visibility)
+        self.noise = float(noise)
+        self.rng = rng if rng is not None else np.random.default_rng()
 
     def neighbours(self, rid: int) -> list[int]:
         """Ids of the robots rid sees (sorted, for reproducibility)."""
@@ -54,5 +64,8 @@ class Camera:
         bearings = {}
         for o in self.neighbours(rid):
             ox, oy = self.world.position(o)
-            bearings[o] = wrap_angle(math.atan2(oy - py, ox - px) - heading)
-        return Perception(rid, bearings)
+            bearings[o] = math.atan2(oy - py, ox - px) - heading
+        if self.noise > 0.0 and bearings:
+            errors = self.rng.normal(0.0, self.noise, len(bearings))
+            bearings = {o: x + float(e) for (o, x), e in zip(bearings.items(), errors, strict=True)}
+        return Perception(rid, {o: wrap_angle(x) for o, x in bearings.items()})

@@ -18,6 +18,7 @@ import numpy as np
 
 from . import metrics
 from .algorithms.coverage import CoveragePlanner, Expansion, Outcome
+from .algorithms.redundancy import RedundancyTracker, Without, opens_hole
 from .bodies.disc import DiscRobot
 from .controller import Controller
 from .scenario import Scenario
@@ -25,7 +26,19 @@ from .sensing import Camera
 from .snapshot import Snapshot
 from .world import World
 
-__all__ = ["CoverageResult", "Robot", "Simulation", "run_coverage"]
+__all__ = ["CoverageResult", "Robot", "Simulation", "angle_tolerance", "run_coverage"]
+
+# Random streams, each derived from the scenario seed: [seed, stream] (one per random choice).
+_REMOVAL, _FAILURE, _PLACEMENT, _BEARING = 1, 2, 3, 4
+# A drive's physics steps do not grow as R shrinks: a body moves at least r_v / 60 per step
+# (below every shipped floor's 0.8 R, so their runs are unchanged).
+_MIN_TRAVEL = 1.0 / 60.0
+
+
+def angle_tolerance(bearing_noise: float) -> float:
+    """Angles within this of 0 or pi are degenerate: 3 standard deviations of the difference of
+    two noisy bearings (an angle a robot measures), or 1e-9 rad with exact bearings."""
+    return max(1e-9, 3.0 * math.sqrt(2.0) * bearing_noise)
 
 
 @dataclass(frozen=True)
@@ -56,6 +69,17 @@ class CoverageResult:
         return np.array([(r.x, r.y) for r in self.robots if r.alive], dtype=float).reshape(-1, 2)
 
 
+@dataclass(frozen=True)
+class _Placed:
+    """An accepted test drive: its expansion, the new slot and the robot holding it."""
+
+    exp: Expansion
+    slot: int
+    driver: int
+    outcome: Outcome
+    from_base: bool
+
+
 @dataclass
 class _Timers:
     planner: float = 0.0
@@ -78,10 +102,25 @@ class Simulation:
         cov = scn.coverage
         self.scn = scn
         self.rng = np.random.default_rng(cov.seed)
-        self.disc = DiscRobot(scn.robot.radius)
+        self.disc = DiscRobot(scn.robot.radius, min_travel=_MIN_TRAVEL * scn.robot.visibility)
         self.world = World(scn.walls(), scn.robot.radius, touch_sensors=cov.touch_sensors)
-        self.camera = Camera(self.world, scn.robot.visibility)
-        self.planner = CoveragePlanner(cov.rules, cov.directions, cov.seed, incremental)
+        self.camera = Camera(
+            self.world, scn.robot.visibility, cov.bearing_noise, np.random.default_rng([cov.seed, _BEARING])
+        )
+        tol = angle_tolerance(cov.bearing_noise)
+        self.planner = CoveragePlanner(
+            cov.rules, cov.directions, cov.seed, incremental, angle_tol=tol, frontier_only=cov.frontier_only
+        )
+        self.redundancy = RedundancyTracker(tol)
+        self.rim_rng = np.random.default_rng([cov.seed, _REMOVAL])
+        self.fail_rng = np.random.default_rng([cov.seed, _FAILURE])
+        self.place_rng = np.random.default_rng([cov.seed, _PLACEMENT])
+        self.dead: dict[int, tuple[float, float]] = {}  # failed robot -> where its body stays
+        self.removed = 0
+        self.return_failures = 0  # removed robots that could not drive all the way home
+        self.computing_log: list[int] = []  # robots that took part in the computation, per cycle
+        self.placement_rounds = 0  # deployment steps that placed at least one robot
+        self.junction: dict[str, Any] = {}
         self.on_snapshot = on_snapshot
         self.every = max(1, int(every))
         self.live_coverage = live_coverage
@@ -138,6 +177,7 @@ class Simulation:
             views[s] = self._view(s)
         t1 = time.perf_counter()
         self.planner.observe(views)
+        self.redundancy.touch(self.planner.b, views)
         self.timers.sensing += t1 - t0
         self.timers.planner += time.perf_counter() - t1
 
@@ -145,9 +185,27 @@ class Simulation:
         if self.on_snapshot is not None and self.world.steps % self.every == 0:
             self.on_snapshot(self.snapshot())
 
-    # -- one cycle --------------------------------------------------------------------------------
+    # -- one cycle ---------------------------------------------------------------------------
     def cycle(self, exp: Expansion) -> bool:
         """Test drive, then push along the path if the planner accepts; True if a slot was added."""
+        placed = self._try(exp)
+        if placed is None:
+            return False
+        self._settle([placed])
+        return True
+
+    def round(self, exps: list[Expansion]) -> int:
+        """One deployment step (8.1.5): each base station's expansion is test-driven, then every
+        accepted one's push runs in the same physics steps. Returns the robots placed."""
+        if len(exps) == 1:
+            return int(self.cycle(exps[0]))
+        placed = [p for e in exps if (p := self._try(e)) is not None]
+        if placed:
+            self._settle(placed)
+        return len(placed)
+
+    def _try(self, exp: Expansion) -> _Placed | None:
+        """The test drive of one expansion; on acceptance the driver holds a new slot."""
         path = exp.path
         driver_slot = path[-1]
         from_base = driver_slot in self.bases
@@ -155,70 +213,96 @@ class Simulation:
         heading = {s: self.world.angle(self.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
         driver = self._spawn(self.bases[driver_slot]) if from_base else self.robot_at[driver_slot]
         goal = self.controller.goal(exp.drive, where, heading)
+        r_p = self.scn.coverage.placement_noise
+        if r_p > 0.0:  # footnote 6: newPlace = targetPlace + N(0, r_p^2 I), the controller misses
+            dx, dy = self.place_rng.normal(0.0, r_p, 2)
+            goal = (goal[0] + float(dx), goal[1] + float(dy))
         keep = [where[k] for k in exp.keep]
         self.moving = {driver}
         t0 = time.perf_counter()
         res = self.controller.test_drive(
             driver, goal, keep, release=self.bases.get(driver_slot), keep_all=self.planner.rules == "thesis"
         )
+        status = res.status
+        if status == "robot" and res.touched and all(t in self.dead for t in res.touched):
+            status = "inert"  # the body it touched answers no message: a dead robot (8.1.4)
         # 7.4 asks whether there is "enough space for a new robot" after an impact; the thesis
         # decides it with its metric impact model, we with the body having moved two diameters.
         outcome = Outcome(
-            res.status,
+            status,
             res.travelled >= 4.0 * self.scn.robot.radius,
             tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors),
         )
-        accepted = self.planner.accepts(outcome)
+        # A drive stopped by a dead body stays where it stopped, under both rule sets: the dead
+        # robot stood where a robot was needed, and its replacement takes the place beside it.
+        accepted = outcome.room if status == "inert" else self.planner.accepts(outcome)
         if not accepted:
             self.planner.reject(exp.item, outcome)
             self.rejected += 1
             self._go_back(driver, driver_slot, from_base)
             self.timers.physics += time.perf_counter() - t0
             self.moving = set()
-            return False
+            return None
+        self.timers.physics += time.perf_counter() - t0
         self.planner.close(exp.item)
         new_slot = self.planner.new_slot()
         self._assign(new_slot, driver)
-        changed = [new_slot]
-        if not from_base:
-            changed += self._push(path)
+        return _Placed(exp, new_slot, driver, outcome, from_base)
+
+    def _settle(self, placed: list[_Placed]) -> None:
+        """Push along every accepted expansion's path at once, then perceive what changed."""
+        t0 = time.perf_counter()
+        changed = [p.slot for p in placed]
+        paths = [p.exp.path for p in placed if not p.from_base]
+        if paths:
+            changed += self._push_paths(paths)
         self.timers.physics += time.perf_counter() - t0
         self.moving = set()
-        self.just_placed = driver
+        self.just_placed = placed[-1].driver
         self._observe(changed)
         if self.live_coverage and (len(self.robot_at) < 500 or len(self.robot_at) % 25 == 0):
-            pos = np.array([self.world.position(r) for r in self.robot_at.values()])
             self._coverage_now = metrics.coverage_fraction(
-                self.scn, pos, resolution=self.scn.robot.visibility / 8
+                self.scn, self._alive_positions(), resolution=self.scn.robot.visibility / 8
             )
-        if outcome.wall_touches and self.planner.rules == "thesis":
-            self.planner.record_walls(new_slot, outcome.wall_touches)
-        return True
+        for p in placed:
+            if p.outcome.wall_touches and self.planner.rules == "thesis":
+                self.planner.record_walls(p.slot, p.outcome.wall_touches)
+
+    def _alive_positions(self) -> np.ndarray:
+        return np.array([self.world.position(r) for r in self.robot_at.values()]).reshape(-1, 2)
 
     def _go_back(self, driver: int, slot: int, from_base: bool) -> None:
         if from_base:  # it goes back into its base station (the base robot stands there)
             self.world.remove_robot(driver)
             self.deployed -= 1
             return
-        if not self.controller.move_all({driver: self.slot_pos[slot]})[driver]:
+        if not self.controller.move_all({driver: self.slot_pos[slot]}, avoid=bool(self.dead))[driver]:
             self._assign(slot, driver)  # blocked on the way back: the slot is where it stopped
             self._observe([slot])
 
     def _push(self, path: tuple[int, ...]) -> list[int]:
-        """Every robot on the path moves one slot forward; a new robot leaves the base (8.1.4).
+        return self._push_paths([path])
+
+    def _push_paths(self, paths: list[tuple[int, ...]]) -> list[int]:
+        """Every robot on each path moves one slot forward and a new robot leaves each path's base
+        (8.1.4); the paths (one per base station) move in the same physics steps.
 
         Each mover drives to where the robot ahead stood and, as the visual-homing controller
         converges to the bearings its predecessor saw (7.2.2), takes its heading too; so only
-        movers that did not arrive need a new look.
+        movers that did not arrive need a new look. Pushes go round dead bodies.
         """
-        base = path[0]
-        newcomer = self._spawn(self.bases[base])
-        movers = [newcomer] + [self.robot_at[s] for s in path[1:-1]]
-        dest = list(path[1:])
+        movers: list[int] = []
+        dest: list[int] = []
+        release: dict[int, tuple[float, float]] = {}
+        for path in paths:
+            newcomer = self._spawn(self.bases[path[0]])
+            release[newcomer] = self.bases[path[0]]
+            movers += [newcomer] + [self.robot_at[s] for s in path[1:-1]]
+            dest += list(path[1:])
         targets = {r: self.slot_pos[d] for r, d in zip(movers, dest, strict=True)}
         headings = {r: self.world.angle(self.robot_at[d]) for r, d in zip(movers, dest, strict=True)}
         self.moving = set(movers)
-        arrived = self.controller.move_all(targets, release={newcomer: self.bases[base]})
+        arrived = self.controller.move_all(targets, release=release, avoid=bool(self.dead))
         stale = []
         for r, d in zip(movers, dest, strict=True):
             self.robot_at[d], self.slot_of[r] = r, d
@@ -228,6 +312,79 @@ class Simulation:
                 self.slot_pos[d] = self.world.position(r)
                 stale.append(d)
         return stale
+
+    # -- robots that leave: redundant ones (8.1.3) and failures (8.1.4) --------------------------
+    def remove_redundant(self, final: bool = False) -> bool:
+        """Algorithm 1's removeUseless: with probability p_rim (always in the final clean-up) one
+        useless robot leaves: it must open no hole, judged first on the bearings the network has
+        and then on fresh perceptions of its neighbours without it; it then drives back along the
+        network to its base station and leaves there. True if a robot left."""
+        t0 = time.perf_counter()
+        cands = self.redundancy.candidates(self.planner.b, self.planner.bases)
+        self.timers.planner += time.perf_counter() - t0
+        if not cands or (not final and self.rim_rng.random() >= self.scn.coverage.p_rim):
+            return False
+        return any(self._remove(int(cands[k])) for k in self.rim_rng.permutation(len(cands)))
+
+    def _remove(self, q: int) -> bool:
+        b, tol = self.planner.b, self.planner.tol
+        near = sorted(b[q])
+        self.planner.computing.update([q, *near])
+        if opens_hole(b, Without(b, q), near, tol):
+            self.redundancy.reject(q)
+            return False
+        rid = self.robot_at[q]
+        del self.slot_of[rid]  # its neighbours look again, without it (the re-check)
+        t0 = time.perf_counter()
+        fresh = {s: self._view(s) for s in near}
+        self.timers.sensing += time.perf_counter() - t0
+        if opens_hole(b, Without(b, q, fresh), near, tol):
+            self.slot_of[rid] = q  # it stays
+            self.redundancy.reject(q)
+            return False
+        route = [self.slot_pos[s] for s in reversed(self.planner.path_to(q)[:-1])]  # ends at the base
+        del self.robot_at[q]
+        del self.slot_pos[q]
+        self.redundancy.forget(q)
+        self.planner.drop_slot(q)
+        self.planner.observe(fresh)
+        self.redundancy.touch(self.planner.b, near)
+        self.removed += 1
+        self._drive_home(rid, route)
+        return True
+
+    def _drive_home(self, rid: int, route: list[tuple[float, float]]) -> None:
+        """A removed robot drives back along the network and enters its base station."""
+        t0 = time.perf_counter()
+        self.moving = {rid}
+        self.world.set_passes_bases(rid, True)
+        if not self.controller.drive_route(rid, route, near=0.25 * self.scn.robot.visibility):
+            self.return_failures += 1  # wedged on the way: it is taken out where it stopped
+        self.world.remove_robot(rid)
+        self.moving = set()
+        self.timers.physics += time.perf_counter() - t0
+
+    def maybe_fail(self) -> None:
+        """With probability p_failure a random alive robot (not a base station) fails (8.1.4)."""
+        p = self.scn.coverage.p_failure
+        if p <= 0.0 or self.fail_rng.random() >= p:
+            return
+        slots = sorted(s for s in self.robot_at if s not in self.bases)
+        if slots:
+            self.fail(slots[int(self.fail_rng.integers(len(slots)))])
+
+    def fail(self, slot: int) -> int:
+        """The robot in `slot` stops for good: its body stays as an inert STATIC obstacle, it
+        answers no message, and its neighbours drop their links to it. Returns its id."""
+        rid = self.robot_at.pop(slot)
+        del self.slot_of[rid]
+        del self.slot_pos[slot]
+        self.dead[rid] = self.world.position(rid)
+        near = sorted(self.planner.b[slot])
+        self.redundancy.forget(slot)
+        self.planner.drop_slot(slot)
+        self.redundancy.touch(self.planner.b, near)
+        return rid
 
     # -- results ------------------------------------------------------------------------------------
     def snapshot(self, caption: str = "") -> Snapshot:
@@ -249,7 +406,7 @@ class Simulation:
             ids=ids,
             positions=pos,
             angles=ang,
-            alive=np.ones(len(ids), bool),
+            alive=np.array([int(r) not in self.dead for r in ids], bool),
             base=np.array([int(r) in self.base_robots for r in ids], bool),
             moving=np.array([int(r) in self.moving for r in ids], bool),
             edges=np.array(edges, dtype=int).reshape(-1, 2),
@@ -259,10 +416,45 @@ class Simulation:
             visibility=self.scn.robot.visibility,
             coverage=self._coverage_now,
             caption=caption,
+            computing=len(self.planner.computing),
         )
 
     def placed_robots(self) -> list[int]:
         return sorted(self.robot_at.values())
+
+    def run(
+        self, progress: Callable[[int, int], None] | None = None, max_cycles: int | None = None
+    ) -> tuple[bool, str]:
+        """Algorithm 1's loop until the fence is empty or robots or cycles run out: remove a
+        useless robot first, check the whole graph every full_check_every cycles, deploy (one
+        expansion per base station), let a robot fail. Returns (complete, why not)."""
+        cov = self.scn.coverage
+        planner = self.planner
+        cycle_cap = max_cycles or 20 * cov.max_robots + 100
+        while True:
+            self.remove_redundant()
+            t0 = time.perf_counter()
+            if planner.cycle and planner.cycle % cov.full_check_every == 0:
+                planner.full_check()
+            exps = planner.next_round(cov.parallel_bases)
+            if not exps and planner.full_check():  # the fence must be empty in the whole graph
+                exps = planner.next_round(cov.parallel_bases)
+            self.timers.planner += time.perf_counter() - t0
+            if not exps:
+                stranded = planner.stranded()
+                if stranded:
+                    return False, f"network split: {stranded} open fence items no base station can reach"
+                return True, ""
+            if self.deployed - len(self.bases) >= cov.max_robots:
+                return False, f"max_robots ({cov.max_robots}) reached with the fence still open"
+            if planner.cycle > cycle_cap:
+                return False, f"cycle limit ({cycle_cap}) reached"
+            self.placement_rounds += self.round(exps) > 0
+            self.maybe_fail()
+            self.computing_log.append(len(planner.computing))
+            planner.computing.clear()
+            if progress is not None:
+                progress(len(self.robot_at), planner.open_items())
 
 
 def run_coverage(
@@ -283,28 +475,11 @@ def run_coverage(
         every=every,
         live_coverage=on_snapshot is not None,
     )
-    max_robots = scn.coverage.max_robots
-    cycle_cap = max_cycles or 20 * max_robots + 100
-    reason, complete = "", False
-    while True:
-        t0 = time.perf_counter()
-        exp = sim.planner.next_expansion()
-        sim.timers.planner += time.perf_counter() - t0
-        if exp is None:
-            stranded = sim.planner.stranded()
-            complete = stranded == 0
-            if stranded:
-                reason = f"network split: {stranded} open fence items no base station can reach"
-            break
-        if len(sim.robot_at) - len(sim.bases) >= max_robots:
-            reason = f"max_robots ({max_robots}) reached with the fence still open"
-            break
-        if sim.planner.cycle > cycle_cap:
-            reason = f"cycle limit ({cycle_cap}) reached"
-            break
-        sim.cycle(exp)
-        if progress is not None:
-            progress(len(sim.robot_at), sim.planner.open_items())
+    complete, reason = sim.run(progress, max_cycles)
+    # Algorithm 1's last loop: the rest of the useless robots, one at a time, each re-checked
+    # (p_rim = 0 switches removal off altogether, this loop included)
+    while scn.coverage.p_rim > 0.0 and sim.remove_redundant(final=True):
+        pass
     wall = time.perf_counter() - t_start
     return _result(sim, complete, reason, wall)
 
@@ -313,7 +488,9 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
     scn = sim.scn
     ids = sim.placed_robots()
     robots = tuple(Robot(r, *sim.world.position(r), r in sim.base_robots) for r in ids)
+    dead = tuple(Robot(r, *p, False, alive=False) for r, p in sorted(sim.dead.items()))
     pos = np.array([(r.x, r.y) for r in robots], dtype=float).reshape(-1, 2)
+    bodies = np.vstack([pos, np.array([(r.x, r.y) for r in dead]).reshape(-1, 2)])
     g: nx.Graph[int] = nx.Graph()
     g.add_nodes_from(ids)
     for r in ids:
@@ -325,8 +502,8 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "complete": complete,
         "robots": len(robots),
         "deployed": sim.deployed,
-        "removed": 0,
-        "failed": 0,
+        "removed": sim.removed,
+        "failed": len(sim.dead),
         "steps": sim.planner.cycle,
         "coverage_fraction": round(cov, 6),
         "bound_n_mc": bounds["bound_n_mc"],
@@ -342,13 +519,20 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "connected": bool(len(robots) > 0 and nx.is_connected(g))
         if len(scn.base_stations) == 1
         else nx.number_connected_components(g) <= len(scn.base_stations),
-        "min_pair_gap": round(float(metrics.min_pair_gap(pos, scn.robot.radius)), 6),
-        "min_wall_clearance": round(float(metrics.min_wall_clearance(scn, pos)), 6),
+        "min_pair_gap": round(float(metrics.min_pair_gap(bodies, scn.robot.radius)), 6),
+        "min_wall_clearance": round(float(metrics.min_wall_clearance(scn, bodies)), 6),
         "planner_time_s": round(sim.timers.planner, 4),
         "sensing_time_s": round(sim.timers.sensing, 4),
         "physics_time_s": round(sim.timers.physics, 4),
         "hop_recomputes": sim.planner.full_recomputes,
+        "placement_rounds": sim.placement_rounds,
+        "full_checks": sim.planner.full_checks,
+        "return_failures": sim.return_failures,
+        "computing_mean": round(float(np.mean(sim.computing_log)), 3) if sim.computing_log else 0.0,
+        "computing_max": max(sim.computing_log, default=0),
+        "computing_per_cycle": list(sim.computing_log),
+        **sim.junction,
     }
     caption = "complete" if complete else f"incomplete: {reason}"
     final = sim.snapshot(caption)
-    return CoverageResult(scn, robots, tuple(sorted(g.edges())), m, scn.coverage.seed, final)
+    return CoverageResult(scn, robots + dead, tuple(sorted(g.edges())), m, scn.coverage.seed, final)

@@ -40,3 +40,4 @@ class Snapshot:
     visibility: float  # r_v
     coverage: float  # coverage fraction so far (nan when not measured)
     caption: str = ""  # extra text (e.g. "complete")
+    computing: int = -1  # robots that took part in the computation this cycle (-1: not reported)

@@ -26,6 +26,7 @@ import networkx as nx
 import numpy as np
 
 from ..snapshot import EdgeKind
+from .hops import repair_after_loss
 from .placement import BisectorDrive, Drive, RayDrive, edge_drive_swarmphys, edge_drive_thesis
 from .rips import angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception, uncovered_sides
 
@@ -86,7 +87,13 @@ class CoveragePlanner:
     """Chooses the next expansion from bearings, neighbour ids and touch events only."""
 
     def __init__(
-        self, rules: str = "swarmphys", directions: int = 8, seed: int = 1, incremental: bool = True
+        self,
+        rules: str = "swarmphys",
+        directions: int = 8,
+        seed: int = 1,
+        incremental: bool = True,
+        angle_tol: float = 1e-9,
+        frontier_only: bool = False,
     ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
@@ -110,6 +117,11 @@ class CoveragePlanner:
         self._ids = itertools.count(1)
         self.cycle = 0
         self.full_recomputes = 0
+        self.tol = angle_tol  # angles closer than this to 0 or pi are degenerate (noisy bearings)
+        self.frontier_only = frontier_only  # fictitious exceptions skip the fence test (8.1.4)
+        self.computing: set[int] = set()  # slots that ran a fence test since the caller last cleared it
+        self.full_checks = 0
+        self._unchecked = 0  # fence tests skipped, slots dropped since the last whole-graph check
 
     # -- network bookkeeping ---------------------------------------------------------------
     def new_slot(self, base: bool = False) -> int:
@@ -170,7 +182,7 @@ class CoveragePlanner:
         self.wall_memory[slot] += [{r: t - br for r, br in bs.items()} for t in touch_bearings]
         for n in bs:  # sides these touches close are obstacles now, not fence
             a, c = min(slot, n), max(slot, n)
-            for side in uncovered_sides(self.b, a, c):
+            for side in uncovered_sides(self.b, a, c, self.tol):
                 if self._is_obstacle(a, c, side):
                     self.closed.add(EdgeItem(a, c, side))
 
@@ -235,7 +247,12 @@ class CoveragePlanner:
     # -- fence classification (8.1.2) ------------------------------------------------------
     def _classify(self, s: int, n: int) -> None:
         a, c = (s, n) if s < n else (n, s)
-        unc = tuple(uncovered_sides(self.b, a, c))
+        if self.frontier_only and self._exception(a, c):
+            self._uncovered.pop((a, c), None)
+            self._unchecked += 1
+            return
+        self.computing.update((a, c))
+        unc = tuple(uncovered_sides(self.b, a, c, self.tol))
         self._uncovered[(a, c)] = unc
         for side in unc:
             item = EdgeItem(a, c, side)
@@ -292,7 +309,7 @@ class CoveragePlanner:
         self._heap.clear()
         self._queued.clear()
         self._stranded.clear()
-        fs = fence_subcomplex(self.b, self._is_obstacle)  # Algorithm 3 over the whole network
+        fs = fence_subcomplex(self.b, self._is_obstacle, tol=self.tol)  # Algorithm 3 over the whole network
         self._uncovered = {}
         for a, c, side in sorted(fs.fence | fs.obstacle):
             self._uncovered[(a, c)] = (*self._uncovered.get((a, c), ()), side)
@@ -311,7 +328,7 @@ class CoveragePlanner:
     def _gap_items(self, node: int) -> list[GapItem]:
         step = _TWO_PI / self.directions
         out = []
-        for gap in angular_gaps(self.b, node):
+        for gap in angular_gaps(self.b, node, self.tol):
             if gap.start is None:
                 out += [GapItem(node, -1, m) for m in range(self.directions)]
                 continue
@@ -343,12 +360,12 @@ class CoveragePlanner:
         if item in self.closed:
             return False
         if isinstance(item, EdgeItem):
-            if item.b not in self.b[item.a]:
+            if item.a not in self.b or item.b not in self.b[item.a]:  # a slot left (removed, failed)
                 return False
             if self._is_obstacle(item.a, item.b, item.side):
                 self.closed.add(item)  # (thesis) its robots have touched a wall since it was queued
                 return False
-            return item.side in uncovered_sides(self.b, item.a, item.b)
+            return item.side in uncovered_sides(self.b, item.a, item.b, self.tol)
         if item.node not in self.b:
             return False
         return item in self._gap_items(item.node)
@@ -361,21 +378,30 @@ class CoveragePlanner:
         if not self.incremental:
             self._full_recompute()
         for attempt in range(2):
-            while self._heap:
-                key, kind, _, item = heapq.heappop(self._heap)
-                self._queued.discard(item)
-                if not self._still_open(item):
-                    continue
-                d = self._driver(item)
-                if d not in self.hop:
-                    self._stranded.setdefault(d, set()).add(item)
-                    continue
-                if self.hop[d] != key:
-                    self._push(item, kind)
-                    continue
-                return self._expansion(item, d)
+            got = self._pop_open()
+            if got is not None:
+                return self._expansion(got[0][3], got[1])
             if attempt == 0:
                 self._refill_gaps()
+        return None
+
+    def _pop_open(self) -> tuple[tuple[int, int, int, Item], int] | None:
+        """Pop queue entries until one is still open and its driver's hop label is current:
+        (the entry, its driver); None when the queue runs empty."""
+        while self._heap:
+            entry = heapq.heappop(self._heap)
+            key, kind, _, item = entry
+            self._queued.discard(item)
+            if not self._still_open(item):
+                continue
+            d = self._driver(item)
+            if d not in self.hop:
+                self._stranded.setdefault(d, set()).add(item)
+                continue
+            if self.hop[d] != key:
+                self._push(item, kind)
+                continue
+            return entry, d
         return None
 
     def _expansion(self, item: Item, driver: int) -> Expansion:
@@ -433,7 +459,7 @@ class CoveragePlanner:
                     continue
                 unc = self._uncovered.get((a, c))
                 if unc is None:
-                    unc = tuple(uncovered_sides(self.b, a, c))
+                    unc = tuple(uncovered_sides(self.b, a, c, self.tol))
                 if any(EdgeItem(a, c, x) not in self.closed for x in unc):
                     out[(a, c)] = EdgeKind.FENCE
                 elif unc:
@@ -450,3 +476,103 @@ class CoveragePlanner:
 
     def open_items(self) -> int:
         return len(self._queued)
+
+    # -- slots that leave, the forgetting factor, several base stations (8.1.3-8.1.5) ------
+    def f_distance(self) -> int:
+        """8.1.4's f_distance: hops from a base to the nearest open fence item (the queue's head;
+        a stale head can only make it smaller, i.e. fewer exceptions)."""
+        return self._heap[0][0] if self._heap else 0
+
+    def _exception(self, a: int, c: int) -> bool:
+        """A fictitious exception (8.1.4): both ends at most f_distance - 2 hops from a base."""
+        hop = self.hop
+        return a in hop and c in hop and is_fictitious_exception(hop[a], hop[c], self.f_distance())
+
+    def drop_slot(self, s: int) -> None:
+        """Slot s has left the network (its robot was removed as redundant, or it failed and
+        stopped answering): its neighbours drop their links, hop labels are repaired locally and
+        the edges among its neighbours are tested again (frontier-only: exceptions are not).
+        Base-station slots never leave (7.1.1)."""
+        if s in self.bases:
+            raise ValueError(f"slot {s} is a base station: it cannot leave")
+        ns = sorted(self.b.pop(s))
+        for n in ns:
+            self.b[n].pop(s, None)
+            self._uncovered.pop((min(s, n), max(s, n)), None)
+        self.wall_memory.pop(s, None)
+        self._d0.pop(s, None)
+        self._gap_dirty.discard(s)
+        self._gap_dirty.update(ns)
+        self._stranded.pop(s, None)  # every item it drove involves it: gone with it
+        self._unchecked += 1
+        if not self.incremental:
+            self.hop.pop(s, None)
+            return
+        repair_after_loss(self.b, self.hop, self.bases, s, ns)
+        if self._stranded:
+            self._requeue_stranded()
+        members = set(ns)
+        for n in ns:
+            for m in self.b[n]:
+                if m in members and n < m:
+                    self._classify(n, m)
+
+    def full_check(self) -> int:
+        """The periodic whole-graph fence check (8.1.4): every edge is tested, exceptions too, so
+        a hole the frontier-only computation skipped (a robot that failed far from the frontier)
+        is found. Returns how many items it opened. When no test was skipped and no slot left
+        since the last check, the incremental fence is exact and there is nothing to find."""
+        if not self._unchecked:
+            return 0
+        self._unchecked = 0
+        self.full_checks += 1
+        before = len(self._queued)
+        fs = fence_subcomplex(self.b, self._is_obstacle, tol=self.tol)
+        self.closed.update(EdgeItem(*o) for o in fs.obstacle)
+        for a, c, side in sorted(fs.fence):
+            item = EdgeItem(a, c, side)
+            if item not in self.closed and item not in self._queued:
+                self._push(item)
+        self._gap_dirty.update(self.b)
+        self.computing.update(self.b)
+        return len(self._queued) - before
+
+    def root(self, s: int) -> int:
+        """The base station whose shortest path reaches slot s (8.1.5's closest source)."""
+        return self.path_to(s)[0]
+
+    def next_round(self, parallel: bool = True) -> list[Expansion]:
+        """One deployment step (8.1.5, 9.4): every base station with an open item of its own
+        (its driver is closest in hops to that base) gets one, all chosen at once; items whose
+        path or kept slots overlap one already chosen wait for the next step. With one base
+        station, or `parallel` off, this is exactly `next_expansion`."""
+        if not parallel or len(self.bases) < 2:
+            exp = self.next_expansion()
+            return [] if exp is None else [exp]
+        self.cycle += 1
+        if not self.incremental:
+            self._full_recompute()
+        chosen: list[Expansion] = []
+        roots: set[int] = set()
+        busy: set[int] = set()
+        held = []
+        for attempt in range(2):
+            while len(roots) < len(self.bases):
+                got = self._pop_open()
+                if got is None:
+                    break
+                entry, d = got
+                exp = self._expansion(entry[3], d)
+                slots = {*exp.path, *exp.keep}
+                if exp.path[0] in roots or slots & busy:
+                    held.append(entry)
+                    continue
+                roots.add(exp.path[0])
+                busy |= slots
+                chosen.append(exp)
+            if attempt == 0 and len(roots) < len(self.bases):
+                self._refill_gaps()
+        for entry in held:
+            heapq.heappush(self._heap, entry)
+            self._queued.add(entry[3])
+        return chosen

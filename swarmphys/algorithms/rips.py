@@ -57,33 +57,34 @@ def rips_complex(adj: Mapping[int, Iterable[int]]) -> RipsComplex:
     return RipsComplex(frozenset(nbrs), frozenset(edges), frozenset(tris))  # type: ignore[arg-type]
 
 
-def side_of(b: Bearings, i: int, j: int, k: int) -> int:
-    """+1 if k lies counter-clockwise of the ray i->j as seen from i, -1 clockwise, 0 collinear."""
+def side_of(b: Bearings, i: int, j: int, k: int, tol: float = _EPS) -> int:
+    """+1 if k lies counter-clockwise of the ray i->j as seen from i, -1 clockwise, 0 collinear
+    (within `tol` radians of the line: with noisy bearings a near-collinear k covers no side)."""
     a = ccw_angle(b[i][j], b[i][k])
-    if a < _EPS or abs(a - math.pi) < _EPS or a > _TWO_PI - _EPS:
+    if a < tol or abs(a - math.pi) < tol or a > _TWO_PI - tol:
         return 0  # a degenerate 2-simplex covers neither side (8.1.3)
     return 1 if a < math.pi else -1
 
 
-def covered_sides(b: Bearings, i: int, j: int) -> set[int]:
+def covered_sides(b: Bearings, i: int, j: int, tol: float = _EPS) -> set[int]:
     """The sides (+1 left of i->j, -1 right) of edge {i, j} that carry a 2-simplex (Fig. 8.1)."""
     common = b[i].keys() & b[j].keys()
-    return {s for k in common if (s := side_of(b, i, j, k)) != 0}
+    return {s for k in common if (s := side_of(b, i, j, k, tol)) != 0}
 
 
-def uncovered_sides(b: Bearings, i: int, j: int) -> list[int]:
+def uncovered_sides(b: Bearings, i: int, j: int, tol: float = _EPS) -> list[int]:
     """Sides of edge {i, j}, seen from i, with no 2-simplex on them."""
-    cov = covered_sides(b, i, j)
+    cov = covered_sides(b, i, j, tol)
     return [s for s in (1, -1) if s not in cov]
 
 
-def fence_sides(b: Bearings) -> set[tuple[int, int, int]]:
+def fence_sides(b: Bearings, tol: float = _EPS) -> set[tuple[int, int, int]]:
     """Every (i, j, side) with i < j whose side has no 2-simplex: the raw fence of 8.1.2."""
     out: set[tuple[int, int, int]] = set()
     for i, ns in b.items():
         for j in ns:
             if i < j:
-                out.update((i, j, s) for s in uncovered_sides(b, i, j))
+                out.update((i, j, s) for s in uncovered_sides(b, i, j, tol))
     return out
 
 
@@ -110,8 +111,9 @@ class Gap:
     width: float
 
 
-def angular_gaps(b: Bearings, i: int) -> list[Gap]:
-    """Wedges between angularly consecutive neighbours of i that are not 2-simplices."""
+def angular_gaps(b: Bearings, i: int, tol: float = _EPS) -> list[Gap]:
+    """Wedges between angularly consecutive neighbours of i that are not 2-simplices (a wedge
+    within `tol` of pi is a degenerate 2-simplex and counts as a gap)."""
     ns = sorted(b[i], key=lambda k: b[i][k] % _TWO_PI)
     if not ns:
         return [Gap(i, None, None, _TWO_PI)]
@@ -120,9 +122,9 @@ def angular_gaps(b: Bearings, i: int) -> list[Gap]:
     gaps = []
     for a, c in zip(ns, ns[1:] + ns[:1], strict=True):
         w = ccw_angle(b[i][a], b[i][c])
-        if w <= _EPS:
+        if w <= tol:
             continue
-        if w >= math.pi - _EPS or c not in b[a]:
+        if w >= math.pi - tol or c not in b[a]:
             gaps.append(Gap(i, a, c, w))
     return gaps
 
@@ -146,6 +148,7 @@ def fence_subcomplex(
     is_obstacle: Callable[[int, int, int], bool],
     hop: Mapping[int, int] | None = None,
     f_distance: int | None = None,
+    tol: float = _EPS,
 ) -> FenceSubcomplex:
     """fenceSubcomplex (Algorithm 3): every uncovered side of an edge that is not an exception
     goes to O if `is_obstacle(i, j, side)` (tried and blocked, or touching a wall) else to F.
@@ -169,6 +172,6 @@ def fence_subcomplex(
             ):
                 exceptions.add((i, j))
                 continue
-            for s in uncovered_sides(b, i, j):
+            for s in uncovered_sides(b, i, j, tol):
                 (obstacle if is_obstacle(i, j, s) else fence).add((i, j, s))
     return FenceSubcomplex(frozenset(fence), frozenset(obstacle), frozenset(exceptions))

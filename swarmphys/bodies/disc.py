@@ -20,11 +20,20 @@ class DiscRobot:
     """Disc robot model; `max_step` bounds the travel per physics step as a fraction of R.
 
     pymunk has no continuous collision detection: a body that moves more than about R in
-    one step can cross a zero-thickness wall. 0.8 R per step never does.
+    one step can cross a zero-thickness wall. 0.8 R per step never does. `min_travel` (a length)
+    lets a tiny body move farther than that per step, so the physics steps of a drive do not
+    grow without bound as R shrinks: the world's swept query stops it at every wall and body,
+    and `fast` tells the controller to keep simultaneous movers from crossing each other.
     """
 
     radius: float
     max_step: float = 0.8
+    min_travel: float = 0.0
+
+    @property
+    def fast(self) -> bool:
+        """True when a step may carry the body farther than max_step * R."""
+        return self.min_travel > self.max_step * self.radius
 
     def build(self, position: tuple[float, float], angle: float) -> tuple[pymunk.Body, pymunk.Circle]:
         body = pymunk.Body(body_type=pymunk.Body.STATIC)
@@ -36,7 +45,7 @@ class DiscRobot:
         return body, shape
 
     def max_speed(self, dt: float) -> float:
-        return self.max_step * self.radius / dt
+        return max(self.max_step * self.radius, self.min_travel) / dt
 
     def velocity_toward(
         self, position: tuple[float, float], target: tuple[float, float], dt: float

@@ -267,6 +267,8 @@ class FrameRenderer:
             cov = math.nan
         if not math.isnan(cov):
             parts.append(f"coverage {100.0 * cov:.1f}%")
+        if snap.computing >= 0:  # the forgetting factor at work (8.1.4)
+            parts.append(f"computing {snap.computing}")
         if snap.caption:
             parts.append(str(snap.caption))
         return "   ".join(parts)
