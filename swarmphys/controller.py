@@ -143,6 +143,9 @@ class Controller:
                 break
             v = self.robot.velocity_toward(p, target, w.dt)
             nxt = (p[0] + v[0] * w.dt, p[1] + v[1] * w.dt)
+            if self.robot.fast:  # a step longer than the body: judge links where the swept step ends
+                w.set_velocity(rid, *v)
+                nxt = (p[0] + w.velocity(rid)[0] * w.dt, p[1] + w.velocity(rid)[1] * w.dt)
             held = [w.line_of_sight(nxt, q) and math.dist(nxt, q) < self.visibility for q in keep]
             if keep and not (all(held) if keep_all else any(held)):
                 status = "sight"  # a link (keep_all) or the last link is about to break

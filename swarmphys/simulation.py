@@ -33,6 +33,9 @@ _REMOVAL, _FAILURE, _PLACEMENT, _BEARING = 1, 2, 3, 4
 # A drive's physics steps do not grow as R shrinks: a body moves at least r_v / 60 per step
 # (below every shipped floor's 0.8 R, so their runs are unchanged).
 _MIN_TRAVEL = 1.0 / 60.0
+# Room for a new robot (7.4) needs at least this fraction of r_v of travel (below every shipped
+# floor's two diameters, 4 R >= 0.1 r_v, so their runs are unchanged).
+_MIN_ROOM = 0.09
 
 
 def angle_tolerance(bearing_noise: float) -> float:
@@ -227,10 +230,12 @@ class Simulation:
         if status == "robot" and res.touched and all(t in self.dead for t in res.touched):
             status = "inert"  # the body it touched answers no message: a dead robot (8.1.4)
         # 7.4 asks whether there is "enough space for a new robot" after an impact; the thesis
-        # decides it with its metric impact model, we with the body having moved two diameters.
+        # decides it with its metric impact model, we with the body having moved two diameters
+        # and (for robots tiny against r_v) at least _MIN_ROOM r_v: a place a step away from the
+        # old one adds nothing to the network.
         outcome = Outcome(
             status,
-            res.travelled >= 4.0 * self.scn.robot.radius,
+            res.travelled >= max(4.0 * self.scn.robot.radius, _MIN_ROOM * self.scn.robot.visibility),
             tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors),
         )
         # A drive stopped by a dead body stays where it stopped, under both rule sets: the dead
@@ -246,6 +251,7 @@ class Simulation:
         self.timers.physics += time.perf_counter() - t0
         self.planner.close(exp.item)
         new_slot = self.planner.new_slot()
+        self.planner.made_by[new_slot] = exp.item
         self._assign(new_slot, driver)
         return _Placed(exp, new_slot, driver, outcome, from_base)
 
@@ -365,7 +371,11 @@ class Simulation:
         self.timers.physics += time.perf_counter() - t0
 
     def maybe_fail(self) -> None:
-        """With probability p_failure a random alive robot (not a base station) fails (8.1.4)."""
+        """With probability p_failure a random alive robot (not a base station) fails (8.1.4).
+
+        Drawn once per deployment step that placed a robot: the thesis's iteration deploys a
+        robot, while our cycles also count rejected test drives, which take a fraction of the
+        time; drawn per cycle, p_failure = 1/3 would kill robots faster than they are placed."""
         p = self.scn.coverage.p_failure
         if p <= 0.0 or self.fail_rng.random() >= p:
             return
@@ -382,7 +392,7 @@ class Simulation:
         self.dead[rid] = self.world.position(rid)
         near = sorted(self.planner.b[slot])
         self.redundancy.forget(slot)
-        self.planner.drop_slot(slot)
+        self.planner.drop_slot(slot, reopen=True)
         self.redundancy.touch(self.planner.b, near)
         return rid
 
@@ -449,8 +459,9 @@ class Simulation:
                 return False, f"max_robots ({cov.max_robots}) reached with the fence still open"
             if planner.cycle > cycle_cap:
                 return False, f"cycle limit ({cycle_cap}) reached"
-            self.placement_rounds += self.round(exps) > 0
-            self.maybe_fail()
+            if self.round(exps):
+                self.placement_rounds += 1
+                self.maybe_fail()
             self.computing_log.append(len(planner.computing))
             planner.computing.clear()
             if progress is not None:

@@ -122,6 +122,7 @@ class CoveragePlanner:
         self.computing: set[int] = set()  # slots that ran a fence test since the caller last cleared it
         self.full_checks = 0
         self._unchecked = 0  # fence tests skipped, slots dropped since the last whole-graph check
+        self.made_by: dict[int, Item] = {}  # slot -> the item whose expansion created it
 
     # -- network bookkeeping ---------------------------------------------------------------
     def new_slot(self, base: bool = False) -> int:
@@ -488,13 +489,20 @@ class CoveragePlanner:
         hop = self.hop
         return a in hop and c in hop and is_fictitious_exception(hop[a], hop[c], self.f_distance())
 
-    def drop_slot(self, s: int) -> None:
+    def drop_slot(self, s: int, reopen: bool = False) -> None:
         """Slot s has left the network (its robot was removed as redundant, or it failed and
         stopped answering): its neighbours drop their links, hop labels are repaired locally and
         the edges among its neighbours are tested again (frontier-only: exceptions are not).
-        Base-station slots never leave (7.1.1)."""
+        With `reopen` (a failure) the item whose expansion made the slot may be tried again: it
+        was closed because the slot filled it, and the slot is gone. Base-station slots never
+        leave (7.1.1)."""
         if s in self.bases:
             raise ValueError(f"slot {s} is a base station: it cannot leave")
+        made = self.made_by.pop(s, None)
+        if reopen and made is not None:
+            self.closed.discard(made)
+            node = made.node if isinstance(made, GapItem) else made.a
+            self._gap_dirty.add(node)
         ns = sorted(self.b.pop(s))
         for n in ns:
             self.b[n].pop(s, None)
