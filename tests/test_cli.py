@@ -51,13 +51,30 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
         (["--out", "run.avi"], ".avi"),
         (["--out", "nowhere/run.mp4"], "does not exist"),
         (["--state", "."], "is a folder"),
+        (["--p-rim", "1.5"], "coverage.p_rim"),
+        (["--p-failure", "-0.1"], "coverage.p_failure"),
+        (["--p-failure", "2"], "coverage.p_failure"),
+        (["--placement-noise", "-0.01"], "coverage.placement_noise"),
+        (["--bearing-noise", "-1"], "coverage.bearing_noise"),
+        (["--full-check-every", "0"], "coverage.full_check_every"),
+        (["--full-check-every", "x"], "invalid int value"),
     ],
 )
 def test_bad_options_exit_2(tmp_path: Path, capsys, monkeypatch, args, needle) -> None:
     monkeypatch.chdir(tmp_path)
     assert main(["run", "--quiet", *args]) == 2
-    assert needle in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_dynamics_options_reach_the_run(tmp_path: Path) -> None:
+    state = tmp_path / "s.json"
+    args = ["run", "--no-video", "--quiet", "--state", str(state), "--p-failure", "0.3", "--seed", "2"]
+    assert main([*args, "--no-frontier-only", "--bearing-noise", "0.01", "--full-check-every", "5"]) == 0
+    m = json.loads(state.read_text())["metrics"]
+    assert m["failed"] > 0
+    assert m["robots"] == m["deployed"] - m["removed"] - m["failed"]
 
 
 def test_gif_and_png_written(tmp_path: Path) -> None:
