@@ -19,6 +19,7 @@ import numpy as np
 from . import metrics
 from .algorithms.coverage import CoveragePlanner, Expansion, Outcome
 from .algorithms.redundancy import RedundancyTracker, Without, opens_hole
+from .algorithms.relax import relax_move, spread
 from .bodies.disc import DiscRobot
 from .controller import Controller
 from .scenario import Scenario
@@ -396,6 +397,77 @@ class Simulation:
         self.redundancy.touch(self.planner.b, near)
         return rid
 
+    # -- relaxing the junction of two networks (9.4) -----------------------------------------------
+    def relax_junction(self, sweeps: int = 3) -> None:
+        """Where networks from different base stations meet, a few local moves toward the
+        hexagonal lattice (relax.py, bearings only); a move that would open a hole or does not
+        make its robot's neighbour distances more even is undone. The junction's hexagonality
+        (share of its interior Voronoi cells with six sides) is measured before and after."""
+        if len(self.bases) < 2 or not self.scn.coverage.relax_junction:
+            return
+        band = self._junction_band()
+        if not band:
+            return
+        before = self._band_hexagonality(band)
+        moves = 0
+        for _ in range(sweeps):
+            moves += sum(self._relax(s) for s in band if s in self.robot_at)
+        self.junction = {
+            "junction_robots": len(band),
+            "junction_hexagonality_before": before,
+            "junction_hexagonality_after": self._band_hexagonality(band),
+            "junction_moves": moves,
+        }
+
+    def _junction_band(self) -> list[int]:
+        """Slots (not bases) with a neighbour reached from another base, and their neighbours."""
+        b = self.planner.b
+        root = {s: self.planner.root(s) for s in b if s in self.planner.hop}
+        edge = {s for s in root if any(root.get(n, root[s]) != root[s] for n in b[s])}
+        band = edge | {n for s in edge for n in b[s]}
+        return sorted(s for s in band if s not in self.bases and s in self.robot_at)
+
+    def _band_hexagonality(self, band: list[int]) -> float | None:
+        from .voronoi import hexagonality, voronoi_cells
+
+        slots = sorted(self.robot_at)
+        cells = voronoi_cells(self.scn, [self.slot_pos[s] for s in slots])
+        where = {s: k for k, s in enumerate(slots)}
+        h = hexagonality([cells[where[s]] for s in band])
+        return None if h is None else round(h, 4)
+
+    def _relax(self, s: int) -> bool:
+        b, tol = self.planner.b, self.planner.tol
+        move = relax_move(b, s)
+        was = spread(b, s)
+        if move is None or was is None:
+            return False
+        rid = self.robot_at[s]
+        p = self.slot_pos[s]
+        # the controller realises the bearing-defined goal (7.2.2): along move.bearing by
+        # move.length times the distance to move.ref
+        a = self.world.angle(rid) + move.bearing
+        d = move.length * math.dist(p, self.slot_pos[move.ref])
+        self.moving = {rid}
+        self.controller.move_all({rid: (p[0] + d * math.cos(a), p[1] + d * math.sin(a))}, avoid=True)
+        self.slot_pos[s] = self.world.position(rid)
+        fresh = {s: self._view(s)}
+        for n in set(b[s]) | set(fresh[s]):
+            fresh[n] = self._view(n)
+        after = Without(b, None, fresh)
+        better = spread(after, s)
+        if better is not None and better < was and not opens_hole(b, after, fresh, tol):
+            self.planner.observe(fresh)
+            self.redundancy.touch(self.planner.b, fresh)
+            self.moving = set()
+            return True
+        self.controller.move_all({rid: p}, avoid=True)  # undo: back to its place
+        self.slot_pos[s] = self.world.position(rid)
+        if math.dist(self.slot_pos[s], p) > self.controller.tolerance:
+            self._observe([s])
+        self.moving = set()
+        return False
+
     # -- results ------------------------------------------------------------------------------------
     def snapshot(self, caption: str = "") -> Snapshot:
         ids = np.array(sorted(self.world.robot_ids()), dtype=int)
@@ -491,6 +563,8 @@ def run_coverage(
     # (p_rim = 0 switches removal off altogether, this loop included)
     while scn.coverage.p_rim > 0.0 and sim.remove_redundant(final=True):
         pass
+    if complete:
+        sim.relax_junction()
     wall = time.perf_counter() - t_start
     return _result(sim, complete, reason, wall)
 

@@ -72,10 +72,10 @@ def is_useless(b: Bearings, q: int, tol: float = 0.0) -> bool:
 
 
 class Without(Mapping[int, Mapping[int, float]]):
-    """The bearings `b` as they read once slot `gone` has left, with `fresh` views (new
-    perceptions of some slots) in place of their old ones."""
+    """The bearings `b` as they read once slot `gone` has left (None: no slot left), with
+    `fresh` views (new perceptions of some slots) in place of their old ones."""
 
-    def __init__(self, b: Bearings, gone: int, fresh: Bearings | None = None) -> None:
+    def __init__(self, b: Bearings, gone: int | None, fresh: Bearings | None = None) -> None:
         self._b, self._gone, self._fresh = b, gone, fresh or {}
         self._cache: dict[int, dict[int, float]] = {}
 
@@ -121,9 +121,10 @@ def _within(wedge: tuple[float, float], cover: list[tuple[float, float]], tol: f
 
 
 def opens_hole(before: Bearings, after: Bearings, near: Iterable[int], tol: float) -> bool:
-    """Would going from `before` to `after` (a slot gone) open a hole around the slots `near`
-    (its neighbours)? True if some edge among them lost a 2-simplex on a side, some of them sees
-    an empty wedge it did not, or they are no longer connected among themselves."""
+    """Would going from `before` to `after` (a slot gone, or moved) open a hole around the slots
+    `near`? True if some edge among them has a side without a 2-simplex that had one (a new
+    link must have both), some of them sees an empty wedge it did not, or they are no longer
+    connected among themselves."""
     ns = sorted(n for n in near if n in after)
     members = set(ns)
     for x in ns:
