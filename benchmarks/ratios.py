@@ -1,13 +1,17 @@
 """Robots at the end / area bound for every shipped scenario (and the unseen test floors),
 under both rule sets. Prints a Markdown table.
 
-    .venv/bin/python benchmarks/ratios.py [--floors] [--jobs 2] [names...]
+    .venv/bin/python benchmarks/ratios.py [--floors] [--jobs 2] [--set KEY=VALUE ...] [names...]
+
+--set overrides a [coverage] key for every run (a TOML value), e.g. `--set p_rim=0
+--set parallel_bases=false` runs with the issue 5 features that are on by default switched off.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import tomllib
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -17,9 +21,9 @@ from swarmphys.scenario import bundled_scenarios
 FLOORS = Path(__file__).resolve().parent.parent / "tests" / "floors"
 
 
-def one(job: tuple[str, str]) -> tuple[str, str, dict]:
-    src, rules = job
-    scn = load_scenario(src, rules=rules)
+def one(job: tuple[str, str, dict]) -> tuple[str, str, dict]:
+    src, rules, extra = job
+    scn = load_scenario(src, rules=rules, **extra)
     m = run_coverage(scn).metrics
     return scn.name, rules, m
 
@@ -29,11 +33,13 @@ def main() -> None:
     ap.add_argument("names", nargs="*")
     ap.add_argument("--floors", action="store_true", help="also the unseen floors of tests/floors")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a [coverage] override")
     a = ap.parse_args()
+    extra = {k: tomllib.loads(f"v = {v}")["v"] for k, v in (kv.split("=", 1) for kv in a.set)}
     sources = a.names or list(bundled_scenarios())
     if a.floors:
         sources += [str(p) for p in sorted(FLOORS.glob("*.toml"))]
-    jobs = [(s, r) for s in sources for r in ("swarmphys", "thesis")]
+    jobs = [(s, r, extra) for s in sources for r in ("swarmphys", "thesis")]
     print(
         "| scenario | rules | complete | robots | area bound | ratio | coverage | cycles "
         "| physics steps | wall s |"

@@ -150,3 +150,12 @@ def test_an_interior_robot_is_found_redundant_and_removed_with_coverage_kept() -
     assert coverage_fraction(scn, sim._alive_positions()) == pytest.approx(before)
     assert sim.planner.next_expansion() is None  # no side opened
     assert not sim.remove_redundant(final=True)  # nothing else to remove
+
+
+def test_a_move_that_makes_a_bare_new_link_opens_a_hole() -> None:
+    pos = {1: (0.0, 0.0), 2: (4.0, 0.0), 3: (10.0, 0.0)}
+    before = bearings(pos, 4.5)
+    pos[3] = (7.0, 0.0)  # now 2-3 is a link with no 2-simplex on either side: new fence
+    after = bearings(pos, 4.5)
+    assert 3 in after[2] and 3 not in before[2]
+    assert opens_hole(before, after, [1, 2, 3], 1e-9)

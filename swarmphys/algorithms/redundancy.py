@@ -129,12 +129,10 @@ def opens_hole(before: Bearings, after: Bearings, near: Iterable[int], tol: floa
     members = set(ns)
     for x in ns:
         for y in after[x]:
-            lost = (
-                y in members
-                and x < y
-                and not set(uncovered_sides(after, x, y, tol)) <= set(uncovered_sides(before, x, y, tol))
-            )
-            if lost:
+            if y not in members or x > y:
+                continue
+            was = set(uncovered_sides(before, x, y, tol)) if y in before[x] else set()  # new link: none
+            if not set(uncovered_sides(after, x, y, tol)) <= was:
                 return True
         cover = _wedges(before, x, tol)
         if any(not _within(w, cover, tol) for w in _wedges(after, x, tol)):
