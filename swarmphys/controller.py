@@ -214,7 +214,10 @@ class Controller:
                     w.set_driven(rid, False)
                     del active[rid]
                     continue
-                self._command(rid, p, tgt, active if avoid else None)
+                if avoid:
+                    self._command(rid, p, tgt, active)
+                else:
+                    w.set_velocity(rid, *self.robot.velocity_toward(p, tgt, w.dt))
                 if rid in release and math.dist(p, release[rid]) > 2.2 * self.robot.radius:
                     w.set_passes_bases(rid, False)
                     del release[rid]

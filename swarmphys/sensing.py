@@ -64,8 +64,10 @@ class Camera:
         bearings = {}
         for o in self.neighbours(rid):
             ox, oy = self.world.position(o)
-            bearings[o] = math.atan2(oy - py, ox - px) - heading
+            bearings[o] = wrap_angle(math.atan2(oy - py, ox - px) - heading)
         if self.noise > 0.0 and bearings:
             errors = self.rng.normal(0.0, self.noise, len(bearings))
-            bearings = {o: x + float(e) for (o, x), e in zip(bearings.items(), errors, strict=True)}
-        return Perception(rid, {o: wrap_angle(x) for o, x in bearings.items()})
+            bearings = {
+                o: wrap_angle(x + e) for (o, x), e in zip(bearings.items(), errors.tolist(), strict=True)
+            }
+        return Perception(rid, bearings)

@@ -44,6 +44,8 @@ def _max_angle(q, pts) -> float:
 
 def _bary_inside(q, a, b, c) -> bool:
     m = np.array([[a[0] - c[0], b[0] - c[0]], [a[1] - c[1], b[1] - c[1]]])
+    if abs(np.linalg.det(m)) < 1e-12:
+        return False  # a flat triangle holds nothing strictly inside
     la, lb = np.linalg.solve(m, np.subtract(q, c))
     return min(la, lb, 1 - la - lb) > 0
 
@@ -159,3 +161,40 @@ def test_a_move_that_makes_a_bare_new_link_opens_a_hole() -> None:
     after = bearings(pos, 4.5)
     assert 3 in after[2] and 3 not in before[2]
     assert opens_hole(before, after, [1, 2, 3], 1e-9)
+
+
+def _useless_oracle(pos, q, r) -> bool:
+    """Brute force on coordinates: a linked pair seen about pi apart (acos), or a linked triple
+    holding q with every angle at q short of pi by the margin."""
+    from swarmphys.algorithms.redundancy import DEGENERATE_TOL
+
+    ns = [k for k in pos if k != q and math.dist(pos[k], pos[q]) < r]
+    linked = {(i, k) for i in ns for k in ns if i != k and math.dist(pos[i], pos[k]) < r}
+
+    def angle(i, k):
+        u, v = np.subtract(pos[i], pos[q]), np.subtract(pos[k], pos[q])
+        return math.acos(np.clip(u @ v / (np.linalg.norm(u) * np.linalg.norm(v)), -1, 1))
+
+    if any(abs(angle(i, k) - math.pi) < DEGENERATE_TOL for i, k in linked):
+        return True
+    for i in ns:
+        for j in ns:
+            for k in ns:
+                tri = i < j < k and (i, j) in linked and (j, k) in linked and (i, k) in linked
+                if (
+                    tri
+                    and _bary_inside(pos[q], pos[i], pos[j], pos[k])
+                    and _max_angle(pos[q], (pos[i], pos[j], pos[k])) < math.pi - INSIDE_MARGIN
+                ):
+                    return True
+    return False
+
+
+@settings(max_examples=150, deadline=None)
+@given(pts=st.lists(st.tuples(st.floats(0, 6), st.floats(0, 6)), min_size=2, max_size=9))
+def test_is_useless_matches_brute_force_on_coordinates(pts) -> None:
+    pos = dict(enumerate(pts))
+    assume(all(math.dist(a, c) > 1e-2 for x, a in enumerate(pts) for c in pts[x + 1 :]))
+    b = bearings(pos, 4.0)
+    for q in pos:
+        assert is_useless(b, q) == _useless_oracle(pos, q, 4.0)

@@ -56,17 +56,36 @@ def degenerate_middle(b: Bearings, q: int, i: int, k: int, tol: float = 0.0) -> 
 
 
 def is_useless(b: Bearings, q: int, tol: float = 0.0) -> bool:
-    """Is q inside a 2-simplex of its neighbours or the middle of a degenerate one?"""
-    ns = sorted(b[q])
-    near = set(ns)
-    for x, i in enumerate(ns):
-        linked = [k for k in ns[x + 1 :] if k in b[i]]
-        for k in linked:
-            if degenerate_middle(b, q, i, k, tol):
+    """Is q inside a 2-simplex of its neighbours or the middle of a degenerate one?
+
+    Cheap necessary conditions first (q measures it all at once): a degenerate 2-simplex needs
+    two neighbours about pi apart, an enclosing one needs every wedge between angularly
+    consecutive neighbours short of pi; only then are the neighbours' links looked at."""
+    view = b[q]
+    if len(view) < 2:
+        return False
+    order = sorted(view, key=lambda k: view[k] % _TWO_PI)
+    ang = [view[k] % _TWO_PI for k in order]
+    n, lim = len(order), DEGENERATE_TOL + tol
+    for x in range(n):  # pairs about pi apart, each looked at once (ang is sorted)
+        for y in range(x + 1, n):
+            d = ang[y] - ang[x]
+            if d > math.pi + lim:
+                break
+            if d > math.pi - lim and order[y] in b[order[x]]:
                 return True
+    if n < 3:
+        return False
+    widest = max(max(ang[k + 1] - ang[k] for k in range(n - 1)), _TWO_PI - ang[-1] + ang[0])
+    if widest >= math.pi - INSIDE_MARGIN - tol:
+        return False  # an empty half-plane: no triangle of neighbours can hold q
+    near = set(order)
+    for x, i in enumerate(order):
+        linked = [k for k in order[x + 1 :] if k in b[i]]
         for y, j in enumerate(linked):
+            bj = b[j]
             for k in linked[y + 1 :]:
-                if k in b[j] and k in near and inside_simplex(b, q, i, j, k, tol):
+                if k in bj and k in near and inside_simplex(b, q, i, j, k, tol):
                     return True
     return False
 
