@@ -12,3 +12,6 @@ cd "$HERE"
 "$SW" run sim_006                    --out sim_006.gif           --every 24 --fps 15 --quiet
 "$SW" run ../tests/floors/pillars.toml --out pillars.gif         --every 16 --fps 15 --quiet
 "$SW" run sb                         --out sb.gif                --every 40 --fps 15 --quiet || true  # narrow passages
+"$SW" run s3                         --out s3-two-bases.gif      --every 6  --fps 15 --quiet  # two sources at once
+"$SW" run rect-25x20 --p-failure 0.33 --seed 2 --out rect-25x20-failures.gif --every 6 --fps 15 --quiet
+"$SW" run rect-25x20 --rules thesis --p-failure 0.1 --out rect-25x20-thesis-dynamics.gif --every 6 --fps 15 --quiet

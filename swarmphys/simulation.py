@@ -125,6 +125,8 @@ class Simulation:
         self.computing_log: list[int] = []  # robots that took part in the computation, per cycle
         self.placement_rounds = 0  # deployment steps that placed at least one robot
         self.junction: dict[str, Any] = {}
+        self.note = ""  # what the video caption says is going on (a robot driving home, ...)
+        self._note_cycle = 0
         self.on_snapshot = on_snapshot
         self.every = max(1, int(every))
         self.live_coverage = live_coverage
@@ -184,6 +186,10 @@ class Simulation:
         self.redundancy.touch(self.planner.b, views)
         self.timers.sensing += t1 - t0
         self.timers.planner += time.perf_counter() - t1
+
+    def _say(self, text: str) -> None:
+        """Caption text for the video frames of this cycle and the next."""
+        self.note, self._note_cycle = text, self.planner.cycle
 
     def _after_step(self) -> None:
         if self.on_snapshot is not None and self.world.steps % self.every == 0:
@@ -364,11 +370,13 @@ class Simulation:
         """A removed robot drives back along the network and enters its base station."""
         t0 = time.perf_counter()
         self.moving = {rid}
+        self._say(f"redundant robot {rid} drives home")
         self.world.set_passes_bases(rid, True)
         if not self.controller.drive_route(rid, route, near=0.25 * self.scn.robot.visibility):
             self.return_failures += 1  # wedged on the way: it is taken out where it stopped
         self.world.remove_robot(rid)
         self.moving = set()
+        self._say("")
         self.timers.physics += time.perf_counter() - t0
 
     def maybe_fail(self) -> None:
@@ -391,6 +399,7 @@ class Simulation:
         del self.slot_of[rid]
         del self.slot_pos[slot]
         self.dead[rid] = self.world.position(rid)
+        self._say(f"robot {rid} failed")
         near = sorted(self.planner.b[slot])
         self.redundancy.forget(slot)
         self.planner.drop_slot(slot, reopen=True)
@@ -409,6 +418,7 @@ class Simulation:
         if not band:
             return
         before = self._band_hexagonality(band)
+        self._say("relaxing the junction")
         moves = 0
         for _ in range(sweeps):
             moves += sum(self._relax(s) for s in band if s in self.robot_at)
@@ -418,6 +428,7 @@ class Simulation:
             "junction_hexagonality_after": self._band_hexagonality(band),
             "junction_moves": moves,
         }
+        self._say("")
 
     def _junction_band(self) -> list[int]:
         """Slots (not bases) with a neighbour reached from another base, and their neighbours."""
@@ -497,7 +508,7 @@ class Simulation:
             radius=self.scn.robot.radius,
             visibility=self.scn.robot.visibility,
             coverage=self._coverage_now,
-            caption=caption,
+            caption=caption or (self.note if self.planner.cycle - self._note_cycle <= 1 else ""),
             computing=len(self.planner.computing),
         )
 
@@ -517,7 +528,10 @@ class Simulation:
             self.remove_redundant()
             t0 = time.perf_counter()
             if planner.cycle and planner.cycle % cov.full_check_every == 0:
+                checks = planner.full_checks
                 planner.full_check()
+                if planner.full_checks > checks:
+                    self._say("whole-graph check")
             exps = planner.next_round(cov.parallel_bases)
             if not exps and planner.full_check():  # the fence must be empty in the whole graph
                 exps = planner.next_round(cov.parallel_bases)
