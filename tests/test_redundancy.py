@@ -20,16 +20,7 @@ from swarmphys.algorithms.redundancy import (
 )
 from swarmphys.metrics import coverage_fraction
 from swarmphys.simulation import Simulation
-
-
-def bearings(pos: dict[int, tuple[float, float]], r: float, heading: dict[int, float] | None = None):
-    heading = heading or {}
-    out: dict[int, dict[int, float]] = {i: {} for i in pos}
-    for i, (xi, yi) in pos.items():
-        for j, (xj, yj) in pos.items():
-            if i != j and math.hypot(xj - xi, yj - yi) < r:
-                out[i][j] = math.atan2(yj - yi, xj - xi) - heading.get(i, 0.0)
-    return out
+from tests.test_rips import bearings
 
 
 def _max_angle(q, pts) -> float:

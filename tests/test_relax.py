@@ -13,7 +13,8 @@ from hypothesis import strategies as st
 from swarmphys import load_scenario, run_coverage
 from swarmphys.algorithms.relax import local_shape, relax_move, spread
 from swarmphys.scenario import validate
-from tests.test_redundancy import _lattice, bearings
+from tests.test_redundancy import _lattice
+from tests.test_rips import bearings
 
 
 @settings(max_examples=60, deadline=None)
