@@ -20,11 +20,12 @@ FACTORS = {
     "placement_noise / r_v": [0.0, 0.01, 0.05, 0.1],
     "bearing_noise (deg)": [0.0, 1.0, 3.0, 5.0],
 }
-BEYOND = {  # --beyond: where it breaks
-    "p_failure": [0.5, 0.7, 0.9],
-    "placement_noise / r_v": [0.2, 0.3, 0.5],
-    "bearing_noise (deg)": [10.0, 20.0, 30.0],
+BEYOND = {  # --beyond: where it breaks (runs capped at 300 robots emitted)
+    "p_failure": [0.5, 0.67],
+    "placement_noise / r_v": [0.2, 0.3],
+    "bearing_noise (deg)": [10.0, 20.0],
 }
+BEYOND_MAX_ROBOTS = 300
 
 
 def _key(factor: str, value: float, r_v: float) -> dict[str, float]:
@@ -35,10 +36,11 @@ def _key(factor: str, value: float, r_v: float) -> dict[str, float]:
     return {"bearing_noise": math.radians(value)}
 
 
-def one(job: tuple[str, str, str, float, int]) -> tuple[str, str, float, int, dict]:
-    name, rules, factor, value, seed = job
+def one(job: tuple[str, str, str, float, int, int | None]) -> tuple[str, str, float, int, dict]:
+    name, rules, factor, value, seed, cap = job
     r_v = scenario(name).robot.visibility
-    m = metrics(scenario(name, rules=rules, seed=seed, **_key(factor, value, r_v)), hexagonal=True)
+    scn = scenario(name, rules=rules, seed=seed, max_robots=cap, **_key(factor, value, r_v))
+    m = metrics(scn, hexagonal=True)
     return rules, factor, value, seed, m
 
 
@@ -52,7 +54,7 @@ def main() -> None:
     a = ap.parse_args()
     factors = BEYOND if a.beyond else FACTORS
     jobs = [
-        (a.scenario, rules, factor, value, seed)
+        (a.scenario, rules, factor, value, seed, BEYOND_MAX_ROBOTS if a.beyond else None)
         for rules in ("swarmphys", "thesis")
         for factor, values in factors.items()
         for value in values

@@ -3,6 +3,10 @@
 This is the only place where truth and algorithm meet: the world and camera produce
 perceptions, the planner answers with bearing-defined drives, the controller moves bodies.
 A run is a pure function of scenario, overrides and seed.
+
+Beyond the expansion itself the loop removes redundant robots (8.1.3; each drives home), lets
+robots fail (8.1.4; their bodies stay), runs the periodic whole-graph check, deploys from every
+base station in the same step (8.1.5) and relaxes the junction where their networks met (9.4).
 """
 
 from __future__ import annotations
@@ -349,6 +353,8 @@ class Simulation:
 
     def _remove(self, q: int) -> bool:
         b, tol = self.planner.b, self.planner.tol
+        if q not in self.planner.hop:
+            return False  # cut off from every base station: it has no way home
         near = sorted(b[q])
         self.planner.computing.update([q, *near])
         if opens_hole(b, Without(b, q), near, tol):
