@@ -22,6 +22,7 @@ __all__ = [
     "MAX_SAMPLES",
     "Bounds",
     "CoverageReport",
+    "CoverageTracker",
     "all_inside",
     "area_bound",
     "bounds",
@@ -38,6 +39,7 @@ __all__ = [
     "rectangle_dims",
     "sample_grid",
     "uncovered_points",
+    "visible",
     "wall_distances",
 ]
 
@@ -181,22 +183,21 @@ def _seen(
     return seen
 
 
-def coverage_report(scn: Scenario, positions: Any, resolution: float | None = None) -> CoverageReport:
-    """Coverage with line of sight (see coverage_fraction), plus the uncovered sample points."""
+def visible(scn: Scenario, samples: np.ndarray, robots: Any) -> np.ndarray:
+    """(s,) bool: the sample point lies within r_v of some robot with no wall strictly between."""
     r_v = scn.robot.visibility
-    free = free_space(scn)
-    samples, cell = sample_grid(free, resolution if resolution else r_v / 25)
-    robots = _as_points(positions)
-    if len(samples) == 0:
-        return CoverageReport(0.0, samples, cell, 0)
-    if len(robots) == 0:
-        return CoverageReport(0.0, samples, cell, len(samples))
+    samples = _as_points(samples)
+    robots = _as_points(robots)
+    seen = np.zeros(len(samples), dtype=bool)
+    if len(samples) == 0 or len(robots) == 0:
+        return seen
     a, b = _walls_array(scn)
     tree = cKDTree(robots)
     # tiles of side >= r_v: a sight line from a sample in a tile stays within r_v + half-diagonal
     # of the tile centre, so only walls that near can block it
-    minx, miny, maxx, maxy = free.bounds
-    tile = max(r_v, math.sqrt((maxx - minx) * (maxy - miny) / _MAX_TILES))
+    minx, miny = samples.min(axis=0)
+    maxx, maxy = samples.max(axis=0)
+    tile = max(r_v, math.sqrt(max((maxx - minx) * (maxy - miny), 1e-12) / _MAX_TILES))
     ix = np.floor((samples[:, 0] - minx) / tile).astype(np.int64)
     iy = np.floor((samples[:, 1] - miny) / tile).astype(np.int64)
     key = ix * (iy.max() + 1) + iy
@@ -207,10 +208,20 @@ def coverage_report(scn: Scenario, positions: Any, resolution: float | None = No
     centres = np.column_stack([minx + (tx + 0.5) * tile, miny + (ty + 0.5) * tile])
     reach = r_v + tile * math.sqrt(0.5) + 1e-9 * (1 + r_v)
     near = _point_segment_distances(centres, a, b) <= reach if len(a) else np.zeros((len(keys), 0), bool)
-    seen = np.zeros(len(samples), dtype=bool)
     for g, members in enumerate(groups):
         w = near[g]
         seen[members] = _seen(samples[members], tree, robots, r_v, a[w], b[w])
+    return seen
+
+
+def coverage_report(scn: Scenario, positions: Any, resolution: float | None = None) -> CoverageReport:
+    """Coverage with line of sight (see coverage_fraction), plus the uncovered sample points."""
+    r_v = scn.robot.visibility
+    free = free_space(scn)
+    samples, cell = sample_grid(free, resolution if resolution else r_v / 25)
+    if len(samples) == 0:
+        return CoverageReport(0.0, samples, cell, 0)
+    seen = visible(scn, samples, positions)
     return CoverageReport(float(seen.mean()), samples[~seen], cell, len(samples))
 
 
@@ -222,6 +233,39 @@ def coverage_fraction(scn: Scenario, positions: Any, resolution: float | None = 
     MAX_SAMPLES=250k cells).
     """
     return coverage_report(scn, positions, resolution).fraction
+
+
+class CoverageTracker:
+    """Coverage so far, robot by robot: each robot added marks the samples within r_v of it that
+    it sees past the walls. The same sight rule as :func:`coverage_fraction`, for a live
+    caption: adding a robot costs the samples around it, not the whole floor."""
+
+    def __init__(self, scn: Scenario, resolution: float | None = None) -> None:
+        self.r_v = scn.robot.visibility
+        self.samples, self.cell = sample_grid(free_space(scn), resolution if resolution else self.r_v / 25)
+        self.seen = np.zeros(len(self.samples), dtype=bool)
+        self._tree = cKDTree(self.samples) if len(self.samples) else None
+        self._a, self._b = _walls_array(scn)
+
+    def add(self, position: tuple[float, float]) -> None:
+        """A robot at ``position``: what it sees is covered from now on."""
+        if self._tree is None:
+            return
+        idx = np.asarray(self._tree.query_ball_point(position, self.r_v), dtype=np.int64)
+        idx = idx[~self.seen[idx]]
+        if not idx.size:
+            return
+        p = np.asarray(position, dtype=float).reshape(1, 2)
+        a, b = self._a, self._b
+        if len(a):  # only walls within r_v can block a sight line of length <= r_v
+            near = _point_segment_distances(p, a, b)[0] <= self.r_v
+            a, b = a[near], b[near]
+        ok = ~_blocked(self.samples[idx], np.repeat(p, idx.size, axis=0), a, b)
+        self.seen[idx[ok]] = True
+
+    @property
+    def fraction(self) -> float:
+        return float(self.seen.mean()) if self.seen.size else 0.0
 
 
 def uncovered_points(scn: Scenario, positions: Any, resolution: float | None = None) -> np.ndarray:

@@ -26,12 +26,15 @@ from .algorithms.redundancy import RedundancyTracker, Without, opens_hole
 from .algorithms.relax import relax_move, spread
 from .bodies.disc import DiscRobot
 from .controller import Controller
+from .outcome import analyse
 from .scenario import Scenario
 from .sensing import Camera
-from .snapshot import Snapshot
+from .snapshot import Snapshot, StopRequested
 from .world import World
 
-__all__ = ["CoverageResult", "Robot", "Simulation", "angle_tolerance", "run_coverage"]
+__all__ = ["STOPPED", "CoverageResult", "Robot", "Simulation", "angle_tolerance", "run_coverage"]
+
+STOPPED = "stopped by the user"  # incomplete_reason of a run a snapshot sink ended (StopRequested)
 
 # Random streams, each derived from the scenario seed: [seed, stream] (one per random choice).
 _REMOVAL, _FAILURE, _PLACEMENT, _BEARING = 1, 2, 3, 4
@@ -76,8 +79,15 @@ class CoverageResult:
         return bool(self.metrics["complete"])
 
     @property
+    def stopped(self) -> bool:
+        """The user ended the run (the live window's q) during coverage or dispatch."""
+        return self.metrics["incomplete_reason"] == STOPPED or bool((self.dispatch or {}).get("stopped"))
+
+    @property
     def events_handled(self) -> bool:
         """Every event was dispatched and every car reached its target (True without events)."""
+        if self.stopped:
+            return False
         events = (self.dispatch or {}).get("events", [])
         return all(e["status"] == "dispatched" and all(e["reached"].values()) for e in events)
 
@@ -141,7 +151,8 @@ class Simulation:
         self._note_cycle = 0
         self.on_snapshot = on_snapshot
         self.every = max(1, int(every))
-        self.live_coverage = live_coverage
+        # the caption's coverage so far, robot by robot (the final metric is computed afresh)
+        self._live = metrics.CoverageTracker(scn, scn.robot.visibility / 8) if live_coverage else None
         self.controller = Controller(self.world, self.disc, scn.robot.visibility, hook=self._after_step)
         self.robot_at: dict[int, int] = {}  # slot -> robot id
         self.slot_of: dict[int, int] = {}  # robot id -> slot
@@ -162,6 +173,7 @@ class Simulation:
             self._assign(slot, rid)
             self.bases[slot] = p
         self._observe(list(self.bases))
+        self._track(list(self.bases))
 
     # -- bookkeeping ---------------------------------------------------------------------------
     def _spawn(self, p: tuple[float, float], base: bool = False) -> int:
@@ -202,6 +214,12 @@ class Simulation:
     def _say(self, text: str) -> None:
         """Caption text for the video frames of this cycle and the next."""
         self.note, self._note_cycle = text, self.planner.cycle
+
+    def _track(self, slots: list[int]) -> None:
+        if self._live is not None:
+            for s in slots:
+                self._live.add(self.slot_pos[s])
+            self._coverage_now = self._live.fraction
 
     def _after_step(self) -> None:
         if self.on_snapshot is not None and self.world.steps % self.every == 0:
@@ -285,16 +303,19 @@ class Simulation:
         self.moving = set()
         self.just_placed = placed[-1].driver
         self._observe(changed)
-        if self.live_coverage and (len(self.robot_at) < 500 or len(self.robot_at) % 25 == 0):
-            self._coverage_now = metrics.coverage_fraction(
-                self.scn, self._alive_positions(), resolution=self.scn.robot.visibility / 8
-            )
+        self._track(changed)
         for p in placed:
             if p.outcome.wall_touches and self.planner.rules == "thesis":
                 self.planner.record_walls(p.slot, p.outcome.wall_touches)
 
     def _alive_positions(self) -> np.ndarray:
         return np.array([self.world.position(r) for r in self.robot_at.values()]).reshape(-1, 2)
+
+    def _retrack(self) -> None:
+        """The caption's coverage afresh (a robot left or moved: the tracker only adds)."""
+        if self._live is not None:
+            self._live = metrics.CoverageTracker(self.scn, self.scn.robot.visibility / 8)
+            self._track(list(self.robot_at))
 
     def _go_back(self, driver: int, slot: int, from_base: bool) -> None:
         if from_base:  # it goes back into its base station (the base robot stands there)
@@ -377,6 +398,7 @@ class Simulation:
         self.planner.observe(fresh)
         self.redundancy.touch(self.planner.b, near)
         self.removed += 1
+        self._retrack()
         self._drive_home(rid, route)
         return True
 
@@ -386,9 +408,11 @@ class Simulation:
         self.moving = {rid}
         self._say(f"redundant robot {rid} drives home")
         self.world.set_passes_bases(rid, True)
-        if not self.controller.drive_route(rid, route, near=0.25 * self.scn.robot.visibility):
-            self.return_failures += 1  # wedged on the way: it is taken out where it stopped
-        self.world.remove_robot(rid)
+        try:
+            if not self.controller.drive_route(rid, route, near=0.25 * self.scn.robot.visibility):
+                self.return_failures += 1  # wedged on the way: it is taken out where it stopped
+        finally:  # (a run stopped on the way still counts it removed)
+            self.world.remove_robot(rid)
         self.moving = set()
         self._say("")
         self.timers.physics += time.perf_counter() - t0
@@ -418,6 +442,7 @@ class Simulation:
         self.redundancy.forget(slot)
         self.planner.drop_slot(slot, reopen=True)
         self.redundancy.touch(self.planner.b, near)
+        self._retrack()
         return rid
 
     # -- relaxing the junction of two networks (9.4) -----------------------------------------------
@@ -442,6 +467,7 @@ class Simulation:
             "junction_hexagonality_after": self._band_hexagonality(band),
             "junction_moves": moves,
         }
+        self._retrack()
         self._say("")
 
     def _junction_band(self) -> list[int]:
@@ -526,6 +552,14 @@ class Simulation:
             computing=len(self.planner.computing),
         )
 
+    def recall_in_flight(self) -> None:
+        """Take robots that hold no slot yet (a test drive or a newcomer cut short) out of the
+        world, so a run stopped mid-cycle ends with the network as it stands."""
+        for rid in sorted(set(self.world.robot_ids()) - self.slot_of.keys()):
+            self.world.remove_robot(rid)
+            self.deployed -= 1
+        self.moving = set()
+
     def placed_robots(self) -> list[int]:
         return sorted(self.robot_at.values())
 
@@ -588,20 +622,28 @@ def run_coverage(
         every=every,
         live_coverage=on_snapshot is not None,
     )
-    complete, reason = sim.run(progress, max_cycles)
-    # Algorithm 1's last loop: the rest of the useless robots, one at a time, each re-checked
-    # (p_rim = 0 switches removal off altogether, this loop included)
-    while scn.coverage.p_rim > 0.0 and sim.remove_redundant(final=True):
-        pass
-    if complete:
-        sim.relax_junction()
+    try:
+        complete, reason = sim.run(progress, max_cycles)
+        # Algorithm 1's last loop: the rest of the useless robots, one at a time, each re-checked
+        # (p_rim = 0 switches removal off altogether, this loop included)
+        while scn.coverage.p_rim > 0.0 and sim.remove_redundant(final=True):
+            pass
+        if complete:
+            sim.relax_junction()
+    except StopRequested:  # the live window's q: end here, outputs written as for any end
+        sim.recall_in_flight()
+        complete, reason = False, STOPPED
     wall = time.perf_counter() - t_start
     result = _result(sim, complete, reason, wall)
     if dispatch and scn.events:
         from .dispatch import Dispatcher
 
         phase = Dispatcher(sim, result.edges, on_snapshot=on_snapshot, every=every)
-        result = replace(result, dispatch=phase.run(scn.events), last=phase.final_snapshot())
+        try:
+            part = phase.run(scn.events)
+        except StopRequested:  # q in the live window: the events handled so far, and why no more
+            part = {"events": phase.entries, "stopped": STOPPED}
+        result = replace(result, dispatch=part, last=phase.final_snapshot())
     return result
 
 
@@ -617,7 +659,17 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
     for r in ids:
         g.add_edges_from((r, o) for o in sim.camera.neighbours(r) if o > r and o in g)
     bounds = metrics.bounds(scn)
-    cov = metrics.coverage_fraction(scn, pos)
+    # only alive robots see, and only they make the Rips complex
+    alive = [r for r in robots if r.alive]
+    alive_ids = {r.id for r in alive}
+    alive_pos = np.array([(r.x, r.y) for r in alive], dtype=float).reshape(-1, 2)
+    final = analyse(
+        scn,
+        alive_pos,
+        [r.id for r in alive],
+        [(a, b) for a, b in g.edges() if a in alive_ids and b in alive_ids],
+    )
+    cov = final.coverage
     sim._coverage_now = cov
     m: dict[str, Any] = {
         "complete": complete,
@@ -653,7 +705,8 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "computing_max": max(sim.computing_log, default=0),
         "computing_per_cycle": list(sim.computing_log),
         **sim.junction,
+        **final.metrics(),
     }
     caption = "complete" if complete else f"incomplete: {reason}"
-    final = sim.snapshot(caption)
-    return CoverageResult(scn, robots + dead, tuple(sorted(g.edges())), m, scn.coverage.seed, final)
+    shot = replace(sim.snapshot(caption), unreached=tuple(r.rings for r in final.unreached))
+    return CoverageResult(scn, robots + dead, tuple(sorted(g.edges())), m, scn.coverage.seed, shot)

@@ -10,7 +10,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DispatchView", "EdgeKind", "Snapshot"]
+__all__ = ["DispatchView", "EdgeKind", "Snapshot", "StopRequested"]
+
+
+class StopRequested(Exception):
+    """Raised by a snapshot sink (the live window's q, Esc or close) to end the run now.
+
+    The run catches it and ends incomplete with ``incomplete_reason = "stopped by the user"``;
+    its outputs (state file, video so far) are written whole as for any other end.
+    """
 
 
 class EdgeKind:
@@ -59,4 +67,7 @@ class Snapshot:
     coverage: float  # coverage fraction so far (nan when not measured)
     caption: str = ""  # extra text (e.g. "complete")
     computing: int = -1  # robots that took part in the computation this cycle (-1: not reported)
+    # uncovered regions of free space at the end of a run, each as its outline rings (world
+    # coordinates, the outer ring first); the final frame hatches them
+    unreached: tuple[tuple[np.ndarray, ...], ...] = ()
     dispatch: DispatchView | None = None  # set during the dispatch phase after coverage

@@ -20,7 +20,7 @@ from ..scenario import Point, Scenario
 from ..snapshot import DispatchView, EdgeKind, Snapshot
 from ._pg import even, pygame_module
 
-__all__ = ["COLORS", "EDGE_COLORS", "FrameRenderer"]
+__all__ = ["COLORS", "EDGE_COLORS", "FrameRenderer", "speed_label"]
 
 RGB = tuple[int, int, int]
 
@@ -38,6 +38,7 @@ COLORS: dict[str, Any] = {
     "caption_bg": (242, 242, 242),
     "caption_line": (180, 180, 180),
     "caption_text": (20, 20, 20),
+    "unreached": (200, 0, 90),  # hatching of free space no robot saw at the end
     "event": (255, 70, 0),  # the intensity field (alpha follows the intensity) and its centre
     "leader": (220, 0, 0),
     "car": (130, 0, 200),  # rings of the cars, their trails and targets
@@ -45,6 +46,8 @@ COLORS: dict[str, Any] = {
     "moved": (150, 150, 150),
     "steer": (20, 20, 20),
 }
+
+HATCH_SPACING = 8  # pixels between the hatch lines of unreached regions
 
 EDGE_COLORS: dict[int, RGB] = {
     EdgeKind.NORMAL: (0, 0, 0),
@@ -54,6 +57,11 @@ EDGE_COLORS: dict[int, RGB] = {
 }
 # Draw order: the informative kinds on top of the plain ones.
 _EDGE_ORDER = (EdgeKind.NORMAL, EdgeKind.FROZEN, EdgeKind.OBSTACLE, EdgeKind.FENCE)
+
+
+def speed_label(speedup: float) -> str:
+    """How much faster than real time a clock runs: "x40", "x2.5", "x0.5"."""
+    return f"x{speedup:.0f}" if speedup >= 10 else f"x{speedup:.2g}"
 
 
 def _scenario_points(scn: Scenario) -> list[Point]:
@@ -73,10 +81,17 @@ class FrameRenderer:
     """
 
     def __init__(
-        self, scn: Scenario, size: tuple[int, int] = (960, 720), *, margin: int | None = None
+        self,
+        scn: Scenario,
+        size: tuple[int, int] = (960, 720),
+        *,
+        margin: int | None = None,
+        view: tuple[float, float, float] | None = None,
+        speedup: float | None = None,
     ) -> None:
         pg = pygame_module()
         self.scn = scn
+        self.speedup = speedup  # simulated seconds per second of video, shown as "x40" in the caption
         w, h = even(size[0], 16), even(size[1], 16)
         self.size: tuple[int, int] = (w, h)
 
@@ -94,6 +109,9 @@ class FrameRenderer:
         avail_h = max(1, h - self.caption_height - 2 * self.margin)
         self.scale = float(min(avail_w / span[0], avail_h / span[1]))  # pixels per metre
         cx, cy = (lo + hi) / 2.0
+        if view is not None:  # (centre x, centre y, pixels per metre): a zoomed or panned window
+            cx, cy, self.scale = (float(v) for v in view)
+        self.view: tuple[float, float, float] = (float(cx), float(cy), self.scale)
         self._sx0 = w / 2.0 - cx * self.scale  # screen x = sx0 + x * scale
         self._sy0 = (
             self.caption_height + self.margin + avail_h / 2.0 + cy * self.scale
@@ -129,6 +147,7 @@ class FrameRenderer:
             self._free_mask.fill((255, 255, 255, 255))
         self._vis_layer = pg.Surface((w, h), pg.SRCALPHA)
         self._base_markers = [self.world_to_screen(*p) for p in scn.base_stations]
+        self._hatch_layer: Any = None
         self._fields: dict[tuple[float, float, float, float], Any] = {}
 
     # ------------------------------------------------------------------ geometry
@@ -136,6 +155,10 @@ class FrameRenderer:
     def world_to_screen(self, x: float, y: float) -> tuple[int, int]:
         """Pixel (column, row) of the world point (x, y)."""
         return (round(self._sx0 + x * self.scale), round(self._sy0 - y * self.scale))
+
+    def screen_to_world(self, px: float, py: float) -> tuple[float, float]:
+        """The world point under the pixel (column, row): the inverse of :meth:`world_to_screen`."""
+        return ((px - self._sx0) / self.scale, (self._sy0 - py) / self.scale)
 
     def world_to_screen_array(self, points: np.ndarray | Sequence[Point]) -> np.ndarray:
         """Vectorised :meth:`world_to_screen`: (n, 2) world -> (n, 2) int pixels."""
@@ -172,6 +195,10 @@ class FrameRenderer:
                 circle(layer, col, (x, y), rv)
             layer.blit(self._free_mask, (0, 0), special_flags=pg.BLEND_RGBA_MULT)
             surf.blit(layer, (0, 0))
+
+        # 1b. free space that stayed uncovered (final frame): hatched, outlined.
+        if snap.unreached:
+            self._draw_unreached(surf, snap.unreached)
 
         if snap.dispatch is not None:
             surf.blit(self._field(snap.dispatch), (0, 0))
@@ -210,6 +237,38 @@ class FrameRenderer:
         # 5. caption strip.
         self._draw_caption(surf, snap, int(alive_idx.size), n)
         return surf
+
+    def _hatch(self) -> Any:
+        """A full-frame layer of diagonal hatch lines (made once)."""
+        if self._hatch_layer is None:
+            pg = pygame_module()
+            w, h = self.size
+            layer = pg.Surface((w, h), pg.SRCALPHA)
+            layer.fill((0, 0, 0, 0))
+            col = (*COLORS["unreached"], 255)
+            for k in range(-h, w, HATCH_SPACING):
+                pg.draw.line(layer, col, (k, h), (k + h, 0), 1)
+            self._hatch_layer = layer
+        return self._hatch_layer
+
+    def _draw_unreached(self, surf: Any, regions: tuple[tuple[np.ndarray, ...], ...]) -> None:
+        """Hatch each region (its outer ring filled, its holes cut out) and outline it."""
+        pg = pygame_module()
+        mask = pg.Surface(self.size, pg.SRCALPHA)
+        mask.fill((0, 0, 0, 0))
+        outlines = []
+        for rings in regions:
+            pts = [self.world_to_screen_array(r).tolist() for r in rings]
+            if len(pts[0]) >= 3:
+                pg.draw.polygon(mask, (255, 255, 255, 255), pts[0])
+                outlines.append(pts[0])
+            for hole in pts[1:]:
+                if len(hole) >= 3:
+                    pg.draw.polygon(mask, (0, 0, 0, 0), hole)
+        mask.blit(self._hatch(), (0, 0), special_flags=pg.BLEND_RGBA_MULT)
+        surf.blit(mask, (0, 0))
+        for pts in outlines:
+            pg.draw.polygon(surf, COLORS["unreached"], pts, 1)
 
     # ------------------------------------------------------------------ dispatch
 
@@ -317,7 +376,8 @@ class FrameRenderer:
             pts = spos[idx].tolist()
             for x, y in pts:
                 circle(surf, color, (x, y), r)
-            if ticks:
+            idx = idx[np.isfinite(angles[idx])]  # a NaN heading is unknown (a replayed state file)
+            if ticks and idx.size:
                 a = angles[idx]
                 c, s = np.cos(a), -np.sin(a)  # screen y points down
                 p0 = spos[idx] + np.stack([c, s], axis=1) * (0.4 * r)
@@ -349,7 +409,7 @@ class FrameRenderer:
             self.scn.name,
             f"step {snap.step}",
             f"cycle {snap.cycle}",
-            f"t {snap.time:.1f} s",
+            f"t {snap.time:.1f} s" + (f" {speed_label(self.speedup)}" if self.speedup else ""),
             f"robots {n_alive}" + (f"/{n}" if n_alive != n else ""),
         ]
         try:
