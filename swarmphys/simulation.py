@@ -44,6 +44,9 @@ _MIN_TRAVEL = 1.0 / 60.0
 # Room for a new robot (7.4) needs at least this fraction of r_v of travel (below every shipped
 # floor's two diameters, 4 R >= 0.1 r_v, so their runs are unchanged).
 _MIN_ROOM = 0.09
+# Useless robots a cycle tries to remove before it gives up until the next cycle (8.1.3 removes
+# one per iteration; the final clean-up tries them all).
+_REMOVAL_TRIES = 3
 
 
 def angle_tolerance(bearing_noise: float) -> float:
@@ -370,7 +373,10 @@ class Simulation:
         self.timers.planner += time.perf_counter() - t0
         if not cands or (not final and self.rim_rng.random() >= self.scn.coverage.p_rim):
             return False
-        return any(self._remove(int(cands[k])) for k in self.rim_rng.permutation(len(cands)))
+        order = self.rim_rng.permutation(len(cands))
+        if not final:  # a cycle tries a few, so a crowd of candidates that may not go costs little
+            order = order[:_REMOVAL_TRIES]
+        return any(self._remove(int(cands[k])) for k in order)
 
     def _remove(self, q: int) -> bool:
         b, tol = self.planner.b, self.planner.tol
