@@ -26,6 +26,7 @@ BEYOND = {  # --beyond: where it breaks (runs capped at 300 robots emitted)
     "bearing_noise (deg)": [10.0, 20.0],
 }
 BEYOND_MAX_ROBOTS = 300
+BEYOND_MAX_CYCLES = 600  # the default room needs 60-170 cycles; a run past 600 has broken down
 
 
 def _key(factor: str, value: float, r_v: float) -> dict[str, float]:
@@ -40,7 +41,7 @@ def one(job: tuple[str, str, str, float, int, int | None]) -> tuple[str, str, fl
     name, rules, factor, value, seed, cap = job
     r_v = scenario(name).robot.visibility
     scn = scenario(name, rules=rules, seed=seed, max_robots=cap, **_key(factor, value, r_v))
-    m = metrics(scn, hexagonal=True)
+    m = metrics(scn, hexagonal=True, max_cycles=BEYOND_MAX_CYCLES if cap else None)
     return rules, factor, value, seed, m
 
 
