@@ -16,7 +16,6 @@ import os
 import re
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
@@ -30,15 +29,13 @@ from .scenario import (
     bundled_scenarios,
     load_scenario,
 )
+from .subcommand import BadInput, Subcommand
 from .summary import summary_line
+from .sweeps.command import SWEEP
 
 __all__ = ["SUBCOMMANDS", "BadInput", "Subcommand", "check_display", "frame_size", "main", "writable"]
 
 VIDEO_EXTS = (".mp4", ".gif")
-
-
-class BadInput(Exception):
-    """Bad command-line input: reported as one line, exit status 2."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -46,16 +43,6 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         raise BadInput(f"{self.prog}: {message} (see `{self.prog} --help`)")
-
-
-@dataclass(frozen=True)
-class Subcommand:
-    """One `swarmphys NAME ...` command: its arguments and the handler that returns the exit status."""
-
-    name: str
-    help: str
-    add_arguments: Callable[[argparse.ArgumentParser], None]
-    handler: Callable[[argparse.Namespace], int]
 
 
 def _run_arguments(run: argparse.ArgumentParser) -> None:
@@ -306,6 +293,7 @@ SUBCOMMANDS: tuple[Subcommand, ...] = (
     Subcommand("scenarios", "list the bundled scenarios", lambda p: None, _cmd_scenarios),
     Subcommand("import-map", "write a ROS map (YAML + image) as a scenario file", *cmd_import_map.COMMAND),
     Subcommand("view", replay.HELP, replay.add_arguments, replay.handle),
+    SWEEP,
 )
 
 
