@@ -17,3 +17,6 @@ cd "$HERE"
 "$SW" run ipa-apartment              --out ipa-apartment.gif     --every 40 --fps 15 --quiet || true
 "$ROOT/.venv/bin/python" dispatch_gif.py event-pillar event-pillar.gif   # the dispatch phase (Fig. 10.5)
 "$ROOT/.venv/bin/python" dispatch_gif.py event-25x20 event-25x20.gif     # Figs. 10.1-10.4
+"$SW" run s3                         --out s3-two-bases.gif      --every 6  --fps 15 --quiet  # two sources at once
+"$SW" run rect-25x20 --p-failure 0.33 --seed 2 --out rect-25x20-failures.gif --every 6 --fps 15 --quiet
+"$SW" run rect-25x20 --rules thesis --p-failure 0.1 --out rect-25x20-thesis-dynamics.gif --every 6 --fps 15 --quiet

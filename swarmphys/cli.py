@@ -59,6 +59,17 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument("--visibility", type=float, help="visibility r_v")
     run.add_argument("--max-robots", type=int, help="robots the base stations can emit in all")
     run.add_argument("--rules", choices=("swarmphys", "thesis"), help="deployment rules")
+    run.add_argument("--p-rim", type=float, help="probability of removing a redundant robot a cycle")
+    run.add_argument("--p-failure", type=float, help="probability that a random robot fails per cycle")
+    run.add_argument("--placement-noise", type=float, help="r_p: standard deviation of placement error")
+    run.add_argument("--bearing-noise", type=float, help="standard deviation of every bearing, radians")
+    run.add_argument("--full-check-every", type=int, help="cycles between whole-graph fence checks")
+    for flag, what in (
+        ("frontier-only", "fictitious exceptions skip the fence test (forgetting factor, 8.1.4)"),
+        ("parallel-bases", "base stations deploy in the same step (8.1.5)"),
+        ("relax-junction", "relax the mesh where two base stations' networks meet"),
+    ):
+        run.add_argument(f"--{flag}", action=argparse.BooleanOptionalAction, default=None, help=what)
     run.add_argument(
         "--event",
         action="append",
@@ -146,6 +157,23 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
     return out
 
 
+_COVERAGE_OPTIONS = (
+    "p_rim",
+    "p_failure",
+    "placement_noise",
+    "bearing_noise",
+    "full_check_every",
+    "frontier_only",
+    "parallel_bases",
+    "relax_junction",
+)
+
+
+def _coverage_overrides(a: argparse.Namespace) -> dict[str, object]:
+    """The [coverage] keys given on the command line (unset options are None and ignored)."""
+    return {k: getattr(a, k) for k in _COVERAGE_OPTIONS}
+
+
 def _plan(scn: Scenario, a: argparse.Namespace) -> int:
     """The frame stride: --every, or the one that fits --duration (a headless pass counts steps)."""
     from .api import plan_frames
@@ -198,7 +226,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
 
     if (a.every is not None and a.every < 1) or a.fps <= 0 or a.duration <= 0:
         raise BadInput("--every must be >= 1, --fps and --duration > 0")
-    overrides = {"seed": a.seed, "max_robots": a.max_robots, "rules": a.rules}
+    overrides = {"seed": a.seed, "max_robots": a.max_robots, "rules": a.rules, **_coverage_overrides(a)}
     if is_map_file(a.scenario):
         scn = load_map(a.scenario, **cmd_import_map.map_options(a), **overrides)
     else:

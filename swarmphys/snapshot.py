@@ -66,6 +66,7 @@ class Snapshot:
     visibility: float  # r_v
     coverage: float  # coverage fraction so far (nan when not measured)
     caption: str = ""  # extra text (e.g. "complete")
+    computing: int = -1  # robots that took part in the computation this cycle (-1: not reported)
     # uncovered regions of free space at the end of a run, each as its outline rings (world
     # coordinates, the outer ring first); the final frame hatches them
     unreached: tuple[tuple[np.ndarray, ...], ...] = ()
