@@ -69,7 +69,9 @@ def noise(seeds: int) -> str:
             pos, head = [], []
             for seed in range(1, seeds + 1):
                 # one control step is enough: the error is measured before the cars drive
-                scn = _with(base, "swarmphys", bearing_noise=b, intensity_noise=f, time_limit=1 / 30)
+                scn = _with(
+                    base, "swarmphys", bearing_noise=math.radians(b), intensity_noise=f, time_limit=1 / 30
+                )
                 scn = replace(scn, coverage=replace(scn.coverage, seed=seed))
                 (e,) = run_coverage(scn).dispatch["events"]
                 for rid, (dp, dh) in e["localisation_errors"].items():

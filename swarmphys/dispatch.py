@@ -164,9 +164,7 @@ class Dispatcher:
         entry = self._new_entry(index, spec, event, appear)
         view = DispatchView(spec.at, spec.lam, event.radius, "detect")
         rng = np.random.default_rng([self.scn.coverage.seed, _STREAM, index])
-        sensor = EventSensor(
-            self.camera, event, rng, math.radians(self.params.bearing_noise), self.params.intensity_noise
-        )
+        sensor = EventSensor(self.camera, event, rng, self.params.bearing_noise, self.params.intensity_noise)
         readings = {
             rid: sensor.reading(rid) for rid in sorted(self.world.robots_within(spec.at, event.radius))
         }

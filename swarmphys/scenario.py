@@ -106,7 +106,7 @@ class DispatchParams:
     b: float = 0.5  # in (0, 1)
     epsilon: float = 0.01  # 0 < epsilon << 1
     time_limit: float = 120.0  # simulated seconds a dispatch may take
-    bearing_noise: float = 0.0  # standard deviation of every bearing measurement, degrees
+    bearing_noise: float = 0.0  # standard deviation of every bearing measurement, radians
     intensity_noise: float = 0.0  # standard deviation of the relative error of an intensity reading
 
 
@@ -499,7 +499,7 @@ def _check_dispatch(file: str, d: DispatchParams, radius: float) -> None:
     _in_range(file, "dispatch.b", d.b, 0.0, 1.0, open_lo=True, open_hi=True)
     _in_range(file, "dispatch.epsilon", d.epsilon, 0.0, 1.0, open_lo=True, open_hi=True)
     _in_range(file, "dispatch.time_limit", d.time_limit, 0.0, open_lo=True)
-    _in_range(file, "dispatch.bearing_noise", d.bearing_noise, 0.0, 90.0, open_hi=True)
+    _in_range(file, "dispatch.bearing_noise", d.bearing_noise, 0.0, math.pi / 2, open_hi=True)
     _in_range(file, "dispatch.intensity_noise", d.intensity_noise, 0.0, 1.0, open_hi=True)
 
 

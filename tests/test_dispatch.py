@@ -145,7 +145,7 @@ def test_events_one_after_another_with_after() -> None:
 
 
 def test_noise_is_seeded_and_moves_the_localisation() -> None:
-    noisy = {"bearing_noise": 3.0, "intensity_noise": 0.05, "max_robots": 4, "k": 0.3}
+    noisy = {"bearing_noise": math.radians(3.0), "intensity_noise": 0.05, "max_robots": 4, "k": 0.3}
     scn = load_scenario("rect-25x20", events=[EventSpec((20.0, 10.0), 0.1, 0.0005)], dispatch=noisy)
     a, b = run_coverage(scn).dispatch, run_coverage(scn).dispatch
     for e in (a, b):
