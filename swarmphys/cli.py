@@ -64,6 +64,12 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument("--placement-noise", type=float, help="r_p: standard deviation of placement error")
     run.add_argument("--bearing-noise", type=float, help="standard deviation of every bearing, radians")
     run.add_argument("--full-check-every", type=int, help="cycles between whole-graph fence checks")
+    run.add_argument(
+        "--source-protocol",
+        choices=("share", "closest"),
+        help="how base stations share a step: a base with no item of its own takes one too (share, "
+        "the swarmphys rules' default) or deploys only items closest to it (closest, 8.1.5)",
+    )
     for flag, what in (
         ("frontier-only", "fictitious exceptions skip the fence test (forgetting factor, 8.1.4)"),
         ("parallel-bases", "base stations deploy in the same step (8.1.5)"),
@@ -166,6 +172,7 @@ _COVERAGE_OPTIONS = (
     "frontier_only",
     "parallel_bases",
     "relax_junction",
+    "source_protocol",
 )
 
 

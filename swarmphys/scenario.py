@@ -73,6 +73,10 @@ class CoverageParams:
     frontier_only: bool = True  # forgetting factor: fictitious exceptions skip the fence test (8.1.4)
     parallel_bases: bool = True  # base stations deploy in the same step (8.1.5, 9.4)
     relax_junction: bool = True  # relax the mesh where two base stations' networks meet (9.4)
+    # how base stations share a step's work: "share" (a base with no item of its own takes one
+    # too) or "closest" (8.1.5: only items closest to it); unset: share under the swarmphys
+    # rules, closest under the thesis rules
+    source_protocol: str | None = None
 
 
 @dataclass(frozen=True)
@@ -160,6 +164,7 @@ class Scenario:
 _NOT_FOUND = "no such file or bundled scenario (see `swarmphys scenarios`)"
 _NAME_RE = re.compile(r"[A-Za-z0-9._-]+")
 _RULES = ("swarmphys", "thesis")
+_PROTOCOLS = ("share", "closest")  # coverage.source_protocol (algorithms.coverage.SOURCE_PROTOCOLS)
 
 
 def bundled_scenarios() -> dict[str, Path]:
@@ -452,6 +457,12 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
     _integer(file, "coverage.full_check_every", cov.full_check_every, 1)
     for key in ("frontier_only", "parallel_bases", "relax_junction"):
         _boolean(file, f"coverage.{key}", getattr(cov, key))
+    if cov.source_protocol is not None and cov.source_protocol not in _PROTOCOLS:
+        raise ScenarioError(
+            file,
+            "coverage.source_protocol",
+            f"expected 'share' or 'closest', got {_show(cov.source_protocol)}",
+        )
 
 
 def _check_events(file: str, events: tuple[EventSpec, ...], free: Any) -> None:

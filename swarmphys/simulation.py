@@ -26,6 +26,7 @@ from .algorithms.redundancy import RedundancyTracker, Without, opens_hole
 from .algorithms.relax import relax_move, spread
 from .bodies.disc import DiscRobot
 from .controller import Controller
+from .footprints import Footprints
 from .outcome import analyse
 from .scenario import Scenario
 from .sensing import Camera
@@ -138,7 +139,13 @@ class Simulation:
         )
         tol = angle_tolerance(cov.bearing_noise)
         self.planner = CoveragePlanner(
-            cov.rules, cov.directions, cov.seed, incremental, angle_tol=tol, frontier_only=cov.frontier_only
+            cov.rules,
+            cov.directions,
+            cov.seed,
+            incremental,
+            angle_tol=tol,
+            frontier_only=cov.frontier_only,
+            protocol=cov.source_protocol,
         )
         self.redundancy = RedundancyTracker(tol)
         self.rim_rng = np.random.default_rng([cov.seed, _REMOVAL])
@@ -157,6 +164,11 @@ class Simulation:
         # the caption's coverage so far, robot by robot (the final metric is computed afresh)
         self._live = metrics.CoverageTracker(scn, scn.robot.visibility / 8) if live_coverage else None
         self.controller = Controller(self.world, self.disc, scn.robot.visibility, hook=self._after_step)
+        # ground truth of the steps of several base stations: how close two expansions came
+        self.footprints = (
+            Footprints(self.world.position, scn.robot.radius) if len(scn.base_stations) > 1 else None
+        )
+        self._tracing: Footprints | None = None  # set while a step of several expansions runs
         self.robot_at: dict[int, int] = {}  # slot -> robot id
         self.slot_of: dict[int, int] = {}  # robot id -> slot
         self.slot_pos: dict[int, tuple[float, float]] = {}  # slot -> where its robot ended
@@ -167,6 +179,7 @@ class Simulation:
         self.next_id = 1
         self.deployed = 0
         self.rejected = 0
+        self.retracted = 0  # accepted drives of a step whose push could not run (several bases)
         self.timers = _Timers()
         self._coverage_now = math.nan
         for p in scn.base_stations:
@@ -225,6 +238,8 @@ class Simulation:
             self._coverage_now = self._live.fraction
 
     def _after_step(self) -> None:
+        if self._tracing is not None:
+            self._tracing.sample(self.moving)
         if self.on_snapshot is not None and self.world.steps % self.every == 0:
             self.on_snapshot(self.snapshot())
 
@@ -242,10 +257,54 @@ class Simulation:
         accepted one's push runs in the same physics steps. Returns the robots placed."""
         if len(exps) == 1:
             return int(self.cycle(exps[0]))
-        placed = [p for e in exps if (p := self._try(e)) is not None]
-        if placed:
-            self._settle(placed)
+        self._tracing = self.footprints
+        try:
+            placed = self._routes([p for e in exps if (p := self._try(e)) is not None])
+            if self._tracing is not None:
+                self._tracing.pushes()
+                for p in placed:  # a placed driver stands in its new slot while the pushes run
+                    self._tracing.own(p.driver, p.exp.path[0])
+            if placed:
+                self._settle(placed)
+        finally:
+            if self._tracing is not None:
+                self._tracing.end(len(exps))
+            self._tracing = None
         return len(placed)
+
+    def _routes(self, placed: list[_Placed]) -> list[_Placed]:
+        """The pushes of a step, on paths that share no slot: in the order the planner chose them
+        (its first is never moved), an accepted expansion whose path crosses an earlier push is
+        pushed along a detour from its base station, or, with none, retracted: its driver goes
+        back and its item is open again (`CoveragePlanner.detour`, `retract`)."""
+        used: set[int] = set()
+        out = []
+        for p in placed:
+            path = p.exp.path
+            if used & set(path):
+                detour = self.planner.detour(p.exp, used)
+                if detour is None:
+                    self._retract(p)
+                    continue
+                p = replace(p, exp=replace(p.exp, path=detour))
+                path = detour
+            used |= set(path)
+            out.append(p)
+        return out
+
+    def _retract(self, p: _Placed) -> None:
+        """An accepted drive whose push cannot run this step: back to the slot it left."""
+        driver_slot = p.exp.path[-1]
+        del self.robot_at[p.slot]
+        del self.slot_pos[p.slot]
+        self.slot_of[p.driver] = driver_slot
+        self.planner.retract(p.slot, p.exp.item)
+        self.retracted += 1
+        self.moving = {p.driver}
+        t0 = time.perf_counter()
+        self._go_back(p.driver, driver_slot, p.from_base)
+        self.timers.physics += time.perf_counter() - t0
+        self.moving = set()
 
     def _try(self, exp: Expansion) -> _Placed | None:
         """The test drive of one expansion; on acceptance the driver holds a new slot."""
@@ -255,6 +314,8 @@ class Simulation:
         where = self.slot_pos
         heading = {s: self.world.angle(self.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
         driver = self._spawn(self.bases[driver_slot]) if from_base else self.robot_at[driver_slot]
+        if self._tracing is not None:
+            self._tracing.own(driver, path[0])
         goal = self.controller.goal(exp.drive, where, heading)
         r_p = self.scn.coverage.placement_noise
         if r_p > 0.0:  # footnote 6: newPlace = targetPlace + N(0, r_p^2 I), the controller misses
@@ -347,6 +408,9 @@ class Simulation:
             newcomer = self._spawn(self.bases[path[0]])
             release[newcomer] = self.bases[path[0]]
             movers += [newcomer] + [self.robot_at[s] for s in path[1:-1]]
+            if self._tracing is not None:
+                for r in movers[len(movers) - len(path) + 1 :]:
+                    self._tracing.own(r, path[0])
             dest += list(path[1:])
         targets = {r: self.slot_pos[d] for r, d in zip(movers, dest, strict=True)}
         headings = {r: self.world.angle(self.robot_at[d]) for r, d in zip(movers, dest, strict=True)}
@@ -566,6 +630,15 @@ class Simulation:
             self.deployed -= 1
         self.moving = set()
 
+    def round_figures(self) -> dict[str, Any]:
+        """Several base stations only: steps that deployed from two or more of them, the
+        smallest gaps (centre distance - 2R) between two of their test drives (whole
+        footprints) and between the robots of two of their pushes (at one instant), ground
+        truth, and the accepted drives retracted because their push could not run."""
+        if self.footprints is None:
+            return {}
+        return {**self.footprints.figures(), "retracted": self.retracted}
+
     def placed_robots(self) -> list[int]:
         return sorted(self.robot_at.values())
 
@@ -709,6 +782,7 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "physics_time_s": round(sim.timers.physics, 4),
         "hop_recomputes": sim.planner.full_recomputes,
         "placement_rounds": sim.placement_rounds,
+        **sim.round_figures(),
         "full_checks": sim.planner.full_checks,
         "return_failures": sim.return_failures,
         "computing_mean": round(float(np.mean(sim.computing_log)), 3) if sim.computing_log else 0.0,

@@ -144,6 +144,7 @@ def test_same_seed_same_state_across_processes(tmp_path: Path) -> None:
         (["run", "--bogus"], "unrecognized arguments: --bogus"),
         (["run", "--radius", "x"], "invalid float value: 'x'"),
         (["run", "--rules", "mine"], "invalid choice: 'mine'"),
+        (["run", "--source-protocol", "nearest"], "invalid choice: 'nearest'"),
         ([], "required: command"),
     ],
 )

@@ -443,6 +443,20 @@ BAD = [
         "expected true or false",
     ),
     (
+        "bad-source-protocol",
+        "visibility = 2.0\n",
+        'visibility = 2.0\n[coverage]\nsource_protocol = "nearest"\n',
+        "coverage.source_protocol",
+        "expected 'share' or 'closest', got 'nearest'",
+    ),
+    (
+        "source-protocol-not-a-string",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nsource_protocol = 1\n",
+        "coverage.source_protocol",
+        "expected 'share' or 'closest', got 1",
+    ),
+    (
         "bad-p-failure-high",
         "visibility = 2.0\n",
         "visibility = 2.0\n[coverage]\np_failure = 1.5\n",

@@ -19,8 +19,8 @@ import heapq
 import itertools
 import math
 from collections import deque
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, replace
 
 import networkx as nx
 import numpy as np
@@ -30,9 +30,13 @@ from .hops import repair_after_loss
 from .placement import BisectorDrive, Drive, RayDrive, edge_drive_swarmphys, edge_drive_thesis
 from .rips import angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception, uncovered_sides
 
-__all__ = ["RULES", "CoveragePlanner", "EdgeItem", "Expansion", "GapItem", "Outcome"]
+__all__ = ["RULES", "SOURCE_PROTOCOLS", "CoveragePlanner", "EdgeItem", "Expansion", "GapItem", "Outcome"]
 
 RULES = ("swarmphys", "thesis")
+# How several base stations share the work of a step (8.1.5): "closest" is the thesis's (each
+# base deploys only items closest to it in hops), "share" lets a base with no item of its own
+# take one too (`CoveragePlanner.next_round`). Unset, the swarmphys rules share.
+SOURCE_PROTOCOLS = ("share", "closest")
 _TWO_PI = 2.0 * math.pi
 # A lone-direction probe is not sent within this angle of a neighbour: the apex probes of the
 # two bounding edges have already looked there (their apex lies 60-90 deg off the edge).
@@ -94,10 +98,15 @@ class CoveragePlanner:
         incremental: bool = True,
         angle_tol: float = 1e-9,
         frontier_only: bool = False,
+        protocol: str | None = None,
     ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
+        protocol = protocol or ("share" if rules == "swarmphys" else "closest")
+        if protocol not in SOURCE_PROTOCOLS:
+            raise ValueError(f"protocol must be one of {SOURCE_PROTOCOLS}, got {protocol!r}")
         self.rules = rules
+        self.protocol = protocol
         self.directions = int(directions)
         self.incremental = incremental
         self._rng = np.random.default_rng(seed)
@@ -554,8 +563,9 @@ class CoveragePlanner:
     def next_round(self, parallel: bool = True) -> list[Expansion]:
         """One deployment step (8.1.5, 9.4): every base station with an open item of its own
         (its driver is closest in hops to that base) gets one, all chosen at once; items whose
-        path or kept slots overlap one already chosen wait for the next step. With one base
-        station, or `parallel` off, this is exactly `next_expansion`."""
+        path or kept slots overlap one already chosen wait for the next step. Under the "share"
+        protocol a base left without an item of its own then takes one too (`_share`). With one
+        base station, or `parallel` off, this is exactly `next_expansion`."""
         if not parallel or len(self.bases) < 2:
             exp = self.next_expansion()
             return [] if exp is None else [exp]
@@ -582,7 +592,109 @@ class CoveragePlanner:
                 chosen.append(exp)
             if attempt == 0 and len(roots) < len(self.bases):
                 self._refill_gaps()
+        if self.protocol == "share" and len(roots) < len(self.bases):
+            chosen += self._share(chosen, [entry[3] for entry in held])
         for entry in held:
             heapq.heappush(self._heap, entry)
             self._queued.add(entry[3])
         return chosen
+
+    def _share(self, chosen: list[Expansion], held: list[Item]) -> list[Expansion]:
+        """The "share" protocol (beyond 8.1.5): each base station left without an item of its
+        own this step takes the open item nearest to it in hops whose drive involves no robot
+        of another drive of the step.
+
+        The base floods a request through the network (hop labels per base, which 8.1.5 assumes
+        a robot can know); other base stations do not pass it on. The first robot it reaches
+        that drives an open item answers if neither it nor a robot its drive keeps in sight
+        drives or is kept by another drive of the step (a driver is nobody's reference, a
+        robot drives once); the request's trail is the push path. That path may cross
+        another expansion's: the pushes of a step are settled after its test drives, when it
+        is known which of them place a robot (most place none): `detour`, `retract`."""
+        taken = {e.item for e in chosen}
+        zones = {s for e in chosen for s in _zone(e)}
+        by_driver: dict[int, list[Item]] = {}
+        for item in [*held, *(entry[3] for entry in self._heap)]:
+            if item not in taken and item not in self.closed:
+                by_driver.setdefault(self._driver(item), []).append(item)
+        out: list[Expansion] = []
+        for base in sorted(self.bases - {e.path[0] for e in chosen}):
+            exp = self._nearest_free(base, zones, by_driver, taken)
+            if exp is not None:
+                taken.add(exp.item)
+                zones |= set(_zone(exp))
+                out.append(exp)
+        return out
+
+    def _flood(self, base: int, avoid: set[int]) -> Iterator[tuple[int, dict[int, int]]]:
+        """Slots in breadth-first order from `base` through no slot of `avoid` nor another base
+        station, each with the search's parent links so far (neighbours in id order)."""
+        parent = {base: base}
+        queue = deque([base])
+        while queue:
+            s = queue.popleft()
+            yield s, parent
+            for n in sorted(self.b[s]):
+                if n not in parent and n not in avoid and n not in self.bases:
+                    parent[n] = s
+                    queue.append(n)
+
+    def _nearest_free(
+        self, base: int, zones: set[int], by_driver: Mapping[int, list[Item]], taken: set[Item]
+    ) -> Expansion | None:
+        """The first open item the flood from `base` reaches whose drive involves no slot of
+        `zones`, pushed along the flood's trail (None: the base can reach no such item)."""
+        for s, parent in self._flood(base, set()):
+            if s in zones:
+                continue
+            for item in sorted(by_driver.get(s, ()), key=_item_order):
+                if item in taken or not self._still_open(item):
+                    continue
+                exp = self._expansion(item, s)
+                if zones.isdisjoint(_zone(exp)):
+                    return replace(exp, path=_trail(parent, s))
+        return None
+
+    def detour(self, exp: Expansion, avoid: set[int]) -> tuple[int, ...] | None:
+        """A shortest path from exp's base station to its driver's slot through no slot of
+        `avoid` (the paths of the step's other pushes) nor another base; None if none."""
+        base, goal = exp.path[0], exp.path[-1]
+        if base in avoid or goal in avoid:
+            return None
+        for s, parent in self._flood(base, avoid):
+            if s == goal:
+                return _trail(parent, s)
+        return None
+
+    def retract(self, slot: int, item: Item) -> None:
+        """An accepted drive whose push cannot run this step (every path to its driver's slot
+        crosses another push): its new slot, perceived by nobody yet, is given up and its item
+        is open again. The step still made progress: its first expansion is never retracted."""
+        if self.b.pop(slot):
+            raise ValueError(f"slot {slot} has links: it was perceived and cannot be retracted")
+        self.wall_memory.pop(slot, None)
+        self._d0.pop(slot, None)
+        self._gap_dirty.discard(slot)
+        self.made_by.pop(slot, None)
+        self.closed.discard(item)
+        self._push(item, kind=1 if isinstance(item, GapItem) else 0)
+
+
+def _trail(parent: Mapping[int, int], s: int) -> tuple[int, ...]:
+    """The path from the flood's base to s along parent links."""
+    path = [s]
+    while parent[path[-1]] != path[-1]:
+        path.append(parent[path[-1]])
+    return tuple(reversed(path))
+
+
+def _zone(exp: Expansion) -> tuple[int, ...]:
+    """The robots a test drive involves: its driver and the slots it keeps in sight."""
+    return (exp.path[-1], *exp.keep)
+
+
+def _item_order(item: Item) -> tuple[int, int, int, int]:
+    """Fence sides before gap probes, then by their fields (a deterministic order)."""
+    if isinstance(item, EdgeItem):
+        return (0, item.a, item.b, item.side)
+    return (1, item.node, item.ref, item.m)
