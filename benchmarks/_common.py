@@ -29,10 +29,13 @@ def scenario(name: str, bases: Iterable[tuple[float, float]] | None = None, **ov
     return scn if bases is None else validate(replace(scn, base_stations=tuple(bases)))
 
 
-def metrics(scn: Scenario, hexagonal: bool = False, max_cycles: int | None = None) -> dict[str, Any]:
+def metrics(
+    scn: Scenario, hexagonal: bool = False, max_cycles: int | None = None, footprints: bool = False
+) -> dict[str, Any]:
     """The run's metrics; with `hexagonal`, also the hexagonality of its final alive robots'
-    Voronoi cells (share of interior cells with six sides, swarmphys.voronoi) as "hexagonality"."""
-    result = run_coverage(scn, max_cycles=max_cycles)
+    Voronoi cells (share of interior cells with six sides, swarmphys.voronoi) as "hexagonality";
+    with `footprints`, how close the expansions of shared steps came (run_coverage)."""
+    result = run_coverage(scn, max_cycles=max_cycles, footprints=footprints)
     m = dict(result.metrics)
     if hexagonal:
         from swarmphys.voronoi import hexagonality, voronoi_cells

@@ -2,9 +2,15 @@
 four sources. Prints Markdown tables:
 
 1. the thesis's S_3 experiment (Figs. 9.10, 9.11; 86 steps with one base at (1, 2), 52 with two
-   at (1, 2) and (1, 10); r_v = 4, phi = r_v / 5, p_rim = 0.9), both rule sets, the same seeds;
-2. a large symmetric floor (hall-100x60) with k = 1, 2, 4 sources, and the hexagonality of the
-   junction where the networks meet, before and after relaxing it.
+   at (1, 2) and (1, 10); r_v = 4, phi = r_v / 5, p_rim = 0.9), both rule sets, the same seeds,
+   two bases under both source protocols ("closest", 8.1.5; "share") and one at a time;
+2. a large symmetric floor (hall-100x60) with k = 1, 2, 4 sources under both protocols, and the
+   hexagonality of the junction where the networks meet, before and after relaxing it.
+
+Runs with several bases also measure, from ground truth, how close the bodies of two
+expansions of one step came (`drive_gap_min`: whole test-drive footprints, timing ignored;
+`push_gap_min`: robots of two pushes at one instant; in units of the gap centre distance - 2R,
+negative: they could have touched).
 
     .venv/bin/python benchmarks/sources.py [--seeds 3] [--jobs 2]
 """
@@ -26,9 +32,17 @@ HALL = {
 }
 
 
+PROTOCOLS = ("closest", "share")
+
+
 def one(job: tuple) -> tuple:
     name, bases, rules, seed, extra = job
-    return job, metrics(scenario(name, bases, rules=rules, seed=seed, **dict(extra)))
+    return job, metrics(scenario(name, bases, rules=rules, seed=seed, **dict(extra)), footprints=True)
+
+
+def _gap(ms: list[dict], key: str) -> str:
+    gaps = [m[key] for m in ms if m.get(key) is not None]
+    return f"{min(gaps):.2f}" if gaps else ""
 
 
 def _mean(ms: list[dict], key: str) -> float:
@@ -47,11 +61,17 @@ def main() -> None:
     seeds = range(1, a.seeds + 1)
     s3 = {
         "one base (1, 2)": (S3_ONE, ()),
-        "two bases, in parallel": (S3_TWO, ()),
+        "two bases, closest": (S3_TWO, (("source_protocol", "closest"),)),
+        "two bases, share": (S3_TWO, (("source_protocol", "share"),)),
         "two bases, one at a time": (S3_TWO, (("parallel_bases", False),)),
     }
     jobs = [("s3", tuple(b), r, s, e) for r in ("swarmphys", "thesis") for b, e in s3.values() for s in seeds]
-    jobs += [("hall-100x60", tuple(b), r, 1, ()) for r in ("swarmphys", "thesis") for b in HALL.values()]
+    hall = [(k, p) for k in HALL for p in (PROTOCOLS if k > 1 else ("closest",))]
+    jobs += [
+        ("hall-100x60", tuple(HALL[k]), r, 1, (("source_protocol", p),))
+        for r in ("swarmphys", "thesis")
+        for k, p in hall
+    ]
     print(f"[sources] {len(jobs)} runs", file=sys.stderr)
     done = dict(pool_map(one, jobs, a.jobs))
     rows = []
@@ -71,22 +91,28 @@ def main() -> None:
                     " ".join(str(m["placement_rounds"]) for m in ms),
                     f"{_mean(ms, 'robots'):.1f}",
                     f"{_mean(ms, 'removed'):.1f}",
-                    f"{_mean(ms, 'coverage_fraction'):.4f}",
+                    " ".join(f"{m['coverage_fraction']:.3f}" for m in ms),
                     f"{sum(m['complete'] for m in ms)}/{len(ms)}",
+                    " ".join(str(m.get("shared_steps", "")) for m in ms).strip(),
+                    _gap(ms, "drive_gap_min"),
+                    _gap(ms, "push_gap_min"),
+                    " ".join(str(m.get("retracted", "")) for m in ms).strip(),
                 )
             )
     print(f"S_3, seeds {list(seeds)} (thesis: 86 steps with one base, 52 with two: 0.60)\n")
     header = ["rules", "sources", "steps per seed", "steps mean", "vs one base", "placing steps per seed"]
-    print(table([*header, "robots", "removed", "coverage", "complete"], rows))
+    header += ["robots", "removed", "coverage per seed", "complete", "shared steps per seed"]
+    print(table([*header, "drive gap min", "push gap min", "retracted per seed"], rows))
     rows = []
     for rules in ("swarmphys", "thesis"):
-        ref = done[("hall-100x60", tuple(HALL[1]), rules, 1, ())]["steps"]
-        for k, bases in HALL.items():
-            m = done[("hall-100x60", tuple(bases), rules, 1, ())]
+        ref = done[("hall-100x60", tuple(HALL[1]), rules, 1, (("source_protocol", "closest"),))]["steps"]
+        for k, protocol in hall:
+            m = done[("hall-100x60", tuple(HALL[k]), rules, 1, (("source_protocol", protocol),))]
             rows.append(
                 (
                     rules,
                     k,
+                    protocol if k > 1 else "",
                     m["steps"],
                     f"{m['steps'] / ref:.3f}",
                     f"{1 / k:.3f}",
@@ -96,11 +122,15 @@ def main() -> None:
                     m.get("junction_robots", ""),
                     m.get("junction_hexagonality_before", ""),
                     m.get("junction_hexagonality_after", ""),
+                    m.get("shared_steps", ""),
+                    _gap([m], "drive_gap_min"),
+                    _gap([m], "push_gap_min"),
                 )
             )
     print("\nhall-100x60 (r_v = 5, R = 0.25), seed 1, k sources placed symmetrically\n")
-    header = ["rules", "k", "steps", "vs k = 1", "1/k", "placing steps", "robots", "coverage"]
-    print(table([*header, "junction robots", "junction hexagonality before", "after"], rows))
+    header = ["rules", "k", "protocol", "steps", "vs k = 1", "1/k", "placing steps", "robots", "coverage"]
+    header += ["junction robots", "junction hexagonality before", "after", "shared steps"]
+    print(table([*header, "drive gap min", "push gap min"], rows))
 
 
 if __name__ == "__main__":

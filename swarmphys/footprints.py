@@ -85,16 +85,18 @@ class Footprints:
         self._drive_gap = self._push_gap = math.inf
 
     def figures(self) -> dict[str, float | int | None]:
-        """Steps of two or more expansions, and the smallest drive and push gaps over them
-        (None: there was none)."""
+        """The smallest drive and push gaps over the steps of two or more expansions (None:
+        there was none), and how many of those steps had a gap below 0 (bodies that could
+        have touched; a contact in the physics is a gap of minus the slop, 0.02 R)."""
 
         def low(gaps: list[float]) -> float | None:
             return round(min(gaps), 4) if gaps else None
 
         return {
-            "shared_steps": len(self.drive_gaps),
             "drive_gap_min": low(self.drive_gaps),
+            "drive_contacts": sum(g < 0.0 for g in self.drive_gaps),
             "push_gap_min": low(self.push_gaps),
+            "push_contacts": sum(g < 0.0 for g in self.push_gaps),
         }
 
 

@@ -128,6 +128,7 @@ class Simulation:
         on_snapshot: Callable[[Snapshot], None] | None = None,
         every: int = 4,
         live_coverage: bool = False,
+        footprints: bool = False,
     ) -> None:
         cov = scn.coverage
         self.scn = scn
@@ -164,10 +165,14 @@ class Simulation:
         # the caption's coverage so far, robot by robot (the final metric is computed afresh)
         self._live = metrics.CoverageTracker(scn, scn.robot.visibility / 8) if live_coverage else None
         self.controller = Controller(self.world, self.disc, scn.robot.visibility, hook=self._after_step)
-        # ground truth of the steps of several base stations: how close two expansions came
+        # ground truth of the steps of several base stations, on request (it costs about a
+        # quarter of the run's time): how close the bodies of two expansions of a step came
         self.footprints = (
-            Footprints(self.world.position, scn.robot.radius) if len(scn.base_stations) > 1 else None
+            Footprints(self.world.position, scn.robot.radius)
+            if footprints and len(scn.base_stations) > 1
+            else None
         )
+        self.shared_steps = 0  # steps in which two or more base stations deployed
         self._tracing: Footprints | None = None  # set while a step of several expansions runs
         self.robot_at: dict[int, int] = {}  # slot -> robot id
         self.slot_of: dict[int, int] = {}  # robot id -> slot
@@ -257,13 +262,15 @@ class Simulation:
         accepted one's push runs in the same physics steps. Returns the robots placed."""
         if len(exps) == 1:
             return int(self.cycle(exps[0]))
+        self.shared_steps += 1
         self._tracing = self.footprints
         try:
-            placed = self._routes([p for e in exps if (p := self._try(e)) is not None])
+            placed = [p for e in exps if (p := self._try(e)) is not None]
             if self._tracing is not None:
                 self._tracing.pushes()
                 for p in placed:  # a placed driver stands in its new slot while the pushes run
-                    self._tracing.own(p.driver, p.exp.path[0])
+                    self._tracing.own(p.driver, p.exp.path[0])  # (or drives back, retracted)
+            placed = self._routes(placed)
             if placed:
                 self._settle(placed)
         finally:
@@ -273,22 +280,25 @@ class Simulation:
         return len(placed)
 
     def _routes(self, placed: list[_Placed]) -> list[_Placed]:
-        """The pushes of a step, on paths that share no slot: in the order the planner chose them
-        (its first is never moved), an accepted expansion whose path crosses an earlier push is
-        pushed along a detour from its base station, or, with none, retracted: its driver goes
-        back and its item is open again (`CoveragePlanner.detour`, `retract`)."""
-        used: set[int] = set()
+        """The pushes of a step, on paths apart: no slot of one is on another or next to one
+        (base stations aside). Side by side, movers of two pushes bump into each other, and two
+        links that cross have neighbouring ends, so paths apart never cross. In the order the
+        planner chose them (its first is never moved), an accepted expansion whose path comes
+        near an earlier push is pushed along a detour from its base station, or, with none,
+        retracted: its driver goes back and its item is open again (`CoveragePlanner.detour`,
+        `retract`)."""
+        near: set[int] = set()  # the slots of the paths pushed so far and their neighbours
         out = []
         for p in placed:
             path = p.exp.path
-            if used & set(path):
-                detour = self.planner.detour(p.exp, used)
+            if near & set(path[1:]):
+                detour = self.planner.detour(p.exp, near)
                 if detour is None:
                     self._retract(p)
                     continue
                 p = replace(p, exp=replace(p.exp, path=detour))
                 path = detour
-            used |= set(path)
+            near |= self.planner._beside([path])
             out.append(p)
         return out
 
@@ -631,13 +641,16 @@ class Simulation:
         self.moving = set()
 
     def round_figures(self) -> dict[str, Any]:
-        """Several base stations only: steps that deployed from two or more of them, the
-        smallest gaps (centre distance - 2R) between two of their test drives (whole
-        footprints) and between the robots of two of their pushes (at one instant), ground
-        truth, and the accepted drives retracted because their push could not run."""
-        if self.footprints is None:
+        """Several base stations only: steps that deployed from two or more of them, accepted
+        drives retracted because their push could not run, and (with `footprints`) the
+        smallest gaps (centre distance - 2R), ground truth, between two test drives of one
+        step (whole footprints) and between the robots of two pushes (at one instant)."""
+        if len(self.bases) < 2:
             return {}
-        return {**self.footprints.figures(), "retracted": self.retracted}
+        out: dict[str, Any] = {"shared_steps": self.shared_steps, "retracted": self.retracted}
+        if self.footprints is not None:
+            out.update(self.footprints.figures())
+        return out
 
     def placed_robots(self) -> list[int]:
         return sorted(self.robot_at.values())
@@ -690,9 +703,12 @@ def run_coverage(
     progress: Callable[[int, int], None] | None = None,
     max_cycles: int | None = None,
     dispatch: bool = True,
+    footprints: bool = False,
 ) -> CoverageResult:
     """Run coverage on a validated scenario until the fence is empty or robots/time run out;
-    then, when the scenario has events and `dispatch` is set, the dispatch phase (Algorithm 5)."""
+    then, when the scenario has events and `dispatch` is set, the dispatch phase (Algorithm 5).
+    `footprints` measures how close the expansions of the steps of several base stations came
+    (`drive_gap_min`, `push_gap_min`; slower)."""
     t_start = time.perf_counter()
     sim = Simulation(
         scn,
@@ -700,6 +716,7 @@ def run_coverage(
         on_snapshot=on_snapshot,
         every=every,
         live_coverage=on_snapshot is not None,
+        footprints=footprints,
     )
     try:
         complete, reason = sim.run(progress, max_cycles)

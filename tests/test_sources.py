@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from swarmphys import load_scenario, run_coverage
 from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem
 from swarmphys.algorithms.placement import RayDrive
+from swarmphys.footprints import Footprints
 from swarmphys.scenario import CoverageParams, RobotSpec, Scenario, validate
 from swarmphys.simulation import Simulation, _result
 
@@ -152,9 +153,12 @@ def _pushed(sim: Simulation) -> tuple[list[list[Expansion]], list[list[tuple[int
         return round_(exps)
 
     def paths(ps):
+        b = sim.planner.b
         for p in ps:  # every hop of a pushed path is a link of the network (before the push)
-            assert all(b in sim.planner.b[a] for a, b in itertools.pairwise(p))
+            assert all(y in b[x] for x, y in itertools.pairwise(p))
             assert p[0] in sim.bases and not set(p[1:]) & sim.bases.keys()
+        for p, q in itertools.combinations(ps, 2):  # apart: no slot on both, none next to the other
+            assert not {n for s in p[1:] for n in (s, *b[s])} & set(q[1:])
         pushed[-1].extend(ps)
         return push(ps)
 
@@ -163,18 +167,18 @@ def _pushed(sim: Simulation) -> tuple[list[list[Expansion]], list[list[tuple[int
 
 
 @pytest.mark.parametrize(
-    ("floor", "rules"), [("s3", "swarmphys"), ("s3", "thesis"), ("hall", "thesis")], ids="-".join
+    ("floor", "rules"), [("s3", "swarmphys"), ("s3", "thesis"), ("wide", "thesis")], ids=str
 )
 def test_no_slot_is_on_two_paths_of_a_step_over_a_whole_run(floor: str, rules: str) -> None:
     """Every step of a whole run: distinct drivers, no robot of one drive driven or kept by
-    another, and the paths pushed share no slot (s3's single file through its passages makes
-    the pushes of the thesis rules meet: they are settled by a detour or a retraction)."""
-    scn = (
-        _hall("share", rules)
-        if floor == "hall"
-        else load_scenario("s3", rules=rules, source_protocol="share")
-    )
-    sim = Simulation(scn)
+    another, and the paths pushed share no slot and run apart (s3's single file through its
+    passages makes the pushes of the thesis rules meet: they are settled by a detour or a
+    retraction; the wide floor has room for pushes side by side)."""
+    if floor == "wide":
+        scn = _floor((12.5, 15.0), (37.5, 15.0)).with_overrides(rules=rules, source_protocol="share")
+    else:
+        scn = load_scenario("s3", rules=rules, source_protocol="share")
+    sim = Simulation(scn, footprints=True)
     chosen, pushed = _pushed(sim)
     assert sim.run() == (True, "")
     for exps, paths in zip(chosen, pushed, strict=True):
@@ -184,10 +188,12 @@ def test_no_slot_is_on_two_paths_of_a_step_over_a_whole_run(floor: str, rules: s
         assert all(a.isdisjoint(b) for a, b in itertools.combinations(zones, 2))
         for a, b in itertools.combinations(paths, 2):
             assert set(a).isdisjoint(b)  # no slot on two paths pushed in one step
+        assert len(paths) <= len(exps)
     m = _result(sim, True, "", 0.0).metrics
     assert m["shared_steps"] == sum(len(e) >= 2 for e in chosen) >= 10
-    if rules == "thesis":  # its drives place a robot more often: two pushes in one step
-        assert sum(len(p) >= 2 for p in pushed) >= 3
+    assert m["push_contacts"] == 0  # robots of two pushes never came within 2R of each other
+    if floor == "wide":
+        assert sum(len(p) >= 2 for p in pushed) >= 10  # two pushes in one step, apart
     if floor == "s3" and rules == "thesis":
         planned = [{e.path for e in exps} for exps in chosen]
         detours = sum(p not in plan for plan, paths in zip(planned, pushed, strict=True) for p in paths)
@@ -290,3 +296,33 @@ def test_the_shared_protocol_is_reproducible() -> None:
     a, b = ({k: v for k, v in r.metrics.items() if k not in timing} for r in runs)
     assert a == b and runs[0].robots == runs[1].robots
     assert a["shared_steps"] > 0
+
+
+def test_footprints_compare_whole_drives_but_pushes_at_one_instant() -> None:
+    """Drive footprints are compared whatever their timing; pushes at the same instants.
+    R = 0.5, so a gap is the centre distance - 1."""
+    where = {1: (0.0, 0.0), 2: (5.0, 0.0)}
+    fp = Footprints(lambda r: where[r], 0.5)
+    fp.own(1, base=10)
+    fp.own(2, base=20)
+    for x in (1.0, 2.0, 3.0):  # robot 1 drives to (3, 0) and back while robot 2 waits
+        where[1] = (x, 0.0)
+        fp.sample([1])
+    where[1] = (0.0, 0.0)
+    fp.sample([1])
+    fp.pushes()  # the closest the two drives came: (3, 0) against (5, 0)
+    fp.own(1, base=10)
+    fp.own(2, base=20)
+    for x1, x2 in ((1.0, 6.0), (2.0, 7.0), (3.0, 8.0)):  # both move right, 5 apart throughout
+        where[1], where[2] = (x1, 0.0), (x2, 0.0)
+        fp.sample([1, 2])
+    fp.end(2)
+    assert fp.figures() == {
+        "drive_gap_min": 1.0,
+        "drive_contacts": 0,
+        "push_gap_min": 4.0,
+        "push_contacts": 0,
+    }
+    fp.own(1, base=10)  # a step of one expansion records nothing
+    fp.end(1)
+    assert fp.drive_gaps == [1.0] and fp.push_gaps == [4.0]

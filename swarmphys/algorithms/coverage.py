@@ -608,23 +608,33 @@ class CoveragePlanner:
         a robot can know); other base stations do not pass it on. The first robot it reaches
         that drives an open item answers if neither it nor a robot its drive keeps in sight
         drives or is kept by another drive of the step (a driver is nobody's reference, a
-        robot drives once); the request's trail is the push path. That path may cross
-        another expansion's: the pushes of a step are settled after its test drives, when it
-        is known which of them place a robot (most place none): `detour`, `retract`."""
+        robot drives once); the request's trail is the push path. The request first goes
+        round the paths of the step (their slots and the slots beside them), so that two pushes
+        would run apart; if that finds nothing it goes anywhere, and the path may come near
+        another expansion's: the pushes of a step are settled after its test drives, when it is
+        known which of them place a robot (most place none): `detour`, `retract`."""
         taken = {e.item for e in chosen}
         zones = {s for e in chosen for s in _zone(e)}
+        near = self._beside([e.path for e in chosen])
         by_driver: dict[int, list[Item]] = {}
         for item in [*held, *(entry[3] for entry in self._heap)]:
             if item not in taken and item not in self.closed:
                 by_driver.setdefault(self._driver(item), []).append(item)
         out: list[Expansion] = []
         for base in sorted(self.bases - {e.path[0] for e in chosen}):
-            exp = self._nearest_free(base, zones, by_driver, taken)
+            exp = self._nearest_free(base, zones, by_driver, taken, near)
+            exp = exp or self._nearest_free(base, zones, by_driver, taken, set())
             if exp is not None:
                 taken.add(exp.item)
                 zones |= set(_zone(exp))
+                near |= self._beside([exp.path])
                 out.append(exp)
         return out
+
+    def _beside(self, paths: Iterable[tuple[int, ...]]) -> set[int]:
+        """The slots of `paths` and their neighbours, base stations aside: where another push
+        of the step would run beside them."""
+        return {n for path in paths for s in path for n in (s, *self.b[s]) if n not in self.bases}
 
     def _flood(self, base: int, avoid: set[int]) -> Iterator[tuple[int, dict[int, int]]]:
         """Slots in breadth-first order from `base` through no slot of `avoid` nor another base
@@ -640,11 +650,16 @@ class CoveragePlanner:
                     queue.append(n)
 
     def _nearest_free(
-        self, base: int, zones: set[int], by_driver: Mapping[int, list[Item]], taken: set[Item]
+        self,
+        base: int,
+        zones: set[int],
+        by_driver: Mapping[int, list[Item]],
+        taken: set[Item],
+        avoid: set[int],
     ) -> Expansion | None:
-        """The first open item the flood from `base` reaches whose drive involves no slot of
-        `zones`, pushed along the flood's trail (None: the base can reach no such item)."""
-        for s, parent in self._flood(base, set()):
+        """The first open item the flood from `base` through no slot of `avoid` reaches whose
+        drive involves no slot of `zones`, pushed along the flood's trail (None: none)."""
+        for s, parent in self._flood(base, avoid):
             if s in zones:
                 continue
             for item in sorted(by_driver.get(s, ()), key=_item_order):
@@ -657,7 +672,8 @@ class CoveragePlanner:
 
     def detour(self, exp: Expansion, avoid: set[int]) -> tuple[int, ...] | None:
         """A shortest path from exp's base station to its driver's slot through no slot of
-        `avoid` (the paths of the step's other pushes) nor another base; None if none."""
+        `avoid` (the step's other pushes and the slots next to them) nor another base station;
+        None if there is none."""
         base, goal = exp.path[0], exp.path[-1]
         if base in avoid or goal in avoid:
             return None
@@ -668,7 +684,7 @@ class CoveragePlanner:
 
     def retract(self, slot: int, item: Item) -> None:
         """An accepted drive whose push cannot run this step (every path to its driver's slot
-        crosses another push): its new slot, perceived by nobody yet, is given up and its item
+        comes near another push): its new slot, perceived by nobody yet, is given up and its item
         is open again. The step still made progress: its first expansion is never retracted."""
         if self.b.pop(slot):
             raise ValueError(f"slot {slot} has links: it was perceived and cannot be retracted")
