@@ -280,25 +280,27 @@ class Simulation:
         return len(placed)
 
     def _routes(self, placed: list[_Placed]) -> list[_Placed]:
-        """The pushes of a step, on paths apart: no slot of one is on another or next to one
-        (base stations aside). Side by side, movers of two pushes bump into each other, and two
-        links that cross have neighbouring ends, so paths apart never cross. In the order the
-        planner chose them (its first is never moved), an accepted expansion whose path comes
-        near an earlier push is pushed along a detour from its base station, or, with none,
-        retracted: its driver goes back and its item is open again (`CoveragePlanner.detour`,
-        `retract`)."""
-        near: set[int] = set()  # the slots of the paths pushed so far and their neighbours
+        """The pushes of a step. Under the closest protocol their paths and kept slots are
+        disjoint by construction (`CoveragePlanner.next_round`), as before. Under the share
+        protocol paths run apart: no slot of one is on another or next to one (base stations
+        aside): side by side, movers of two pushes bump into each other, and two links that
+        cross have neighbouring ends, so paths apart never cross. In the order the planner
+        chose them (its first is never moved), an accepted expansion whose path comes near an
+        earlier push is pushed along a detour from its base station, or, with none, retracted:
+        its driver goes back and its item is open again (`CoveragePlanner.detour`, `retract`)."""
+        apart = self.planner.protocol == "share"
+        near: set[int] = set()  # the slots of the paths pushed so far (and, apart, their neighbours)
         out = []
         for p in placed:
             path = p.exp.path
-            if near & set(path[1:]):
+            if near & set(path[1:] if apart else path):
                 detour = self.planner.detour(p.exp, near)
                 if detour is None:
                     self._retract(p)
                     continue
                 p = replace(p, exp=replace(p.exp, path=detour))
                 path = detour
-            near |= self.planner._beside([path])
+            near |= self.planner.beside([path]) if apart else set(path)
             out.append(p)
         return out
 

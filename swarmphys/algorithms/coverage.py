@@ -615,7 +615,7 @@ class CoveragePlanner:
         known which of them place a robot (most place none): `detour`, `retract`."""
         taken = {e.item for e in chosen}
         zones = {s for e in chosen for s in _zone(e)}
-        near = self._beside([e.path for e in chosen])
+        near = self.beside([e.path for e in chosen])
         by_driver: dict[int, list[Item]] = {}
         for item in [*held, *(entry[3] for entry in self._heap)]:
             if item not in taken and item not in self.closed:
@@ -627,11 +627,11 @@ class CoveragePlanner:
             if exp is not None:
                 taken.add(exp.item)
                 zones |= set(_zone(exp))
-                near |= self._beside([exp.path])
+                near |= self.beside([exp.path])
                 out.append(exp)
         return out
 
-    def _beside(self, paths: Iterable[tuple[int, ...]]) -> set[int]:
+    def beside(self, paths: Iterable[tuple[int, ...]]) -> set[int]:
         """The slots of `paths` and their neighbours, base stations aside: where another push
         of the step would run beside them."""
         return {n for path in paths for s in path for n in (s, *self.b[s]) if n not in self.bases}
