@@ -61,20 +61,21 @@ def _children(pid: int) -> set[int]:
 def test_local_cluster_sweep_rows_errors_timeouts_and_files(tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "sw"
     # 2 radii x 2 visibilities x 2 seeds = 8 runs, chosen so that by hand:
-    #  (0.05, 0.4): ~600 robots, about 2 s alone -> stopped by the 1 s limit (timeout rows)
-    #  (0.9, 0.4):  visibility <= 2R -> the worker's scenario check raises (error rows)
+    #  (0.05, 0.25): ~1500 robots, about 3.5 s alone -> stopped by the 1 s limit (timeout rows;
+    #                0.4 took only 1.2 s here and finished inside the limit on a faster CI machine)
+    #  (0.9, 0.25):  visibility <= 2R -> the worker's scenario check raises (error rows)
     #  (0.05, 4), (0.9, 4): small runs that finish; area bound floor(2*80 / (sqrt(3) * 16)) = 5
     df = swarmphys.sweep(
-        tiny, out=out, radius="0.05,0.9", visibility="0.4,4", seeds=2, workers=2,
+        tiny, out=out, radius="0.05,0.9", visibility="0.25,4", seeds=2, workers=2,
         run_timeout=1.0, video_every=3, progress=False,
     )  # fmt: skip
     assert len(df) == 8 and Counter(df["seed"]) == {1: 4, 2: 4}
     errors = {(r.radius, r.visibility): r.error for r in df.itertuples() if r.error}
-    assert set(errors) == {(0.05, 0.4), (0.9, 0.4)}
-    timeouts = df[(df["radius"] == 0.05) & (df["visibility"] == 0.4)]
+    assert set(errors) == {(0.05, 0.25), (0.9, 0.25)}
+    timeouts = df[(df["radius"] == 0.05) & (df["visibility"] == 0.25)]
     assert all(e.startswith("timeout: run time limit of 1 s") for e in timeouts["error"])
     assert all(1.0 <= t < 1.9 for t in timeouts["wall_time_s"])  # stopped within a cycle or so
-    invalid = df[(df["radius"] == 0.9) & (df["visibility"] == 0.4)]
+    invalid = df[(df["radius"] == 0.9) & (df["visibility"] == 0.25)]
     assert all("ScenarioError" in e and "robot.visibility" in e for e in invalid["error"])
     ok = df[df["error"] == ""]
     assert len(ok) == 4 and (ok["bound"] == 5).all() and (ok["bound_area"] == 5).all()
@@ -89,7 +90,7 @@ def test_local_cluster_sweep_rows_errors_timeouts_and_files(tiny: Path, tmp_path
         assert len(state["robots"]) == r.robots and state["robot"]["radius"] == r.radius
     # every run ran in a LocalCluster worker process, a child of this one
     assert {int(w.rsplit(":", 1)[1]) for w in df["worker"]}.isdisjoint({os.getpid()})
-    # --video-every 3: cells 0 and 3 of (0.05,0.4),(0.05,4),(0.9,0.4),(0.9,4); cell 0 timed out
+    # --video-every 3: cells 0 and 3 of (0.05,0.25),(0.05,4),(0.9,0.25),(0.9,4); cell 0 timed out
     gifs = sorted(p.name for p in (out / "videos").iterdir())
     assert gifs == ["r0.9_v4_s1.gif"]
     with Image.open(out / "videos" / gifs[0]) as im:
