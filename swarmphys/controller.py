@@ -9,8 +9,11 @@ bodies stop it; touch sensors report; it returns what the robot itself can tell.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
 
 from .algorithms.placement import ApexDrive, BisectorDrive, Drive, RayDrive, RaysMeet
 from .bodies.disc import DiscRobot
@@ -34,7 +37,8 @@ class DriveResult:
     status: str  # arrived | wall | robot | sight | stuck (see Controller.test_drive)
     travelled: float  # straight-line displacement from the start (odometry)
     wall_sensors: tuple[int, ...]  # indices of touch sensors that hit a wall
-    touched: bool = False  # a wall deflected or held the robot on the way (wall_drive)
+    touched: tuple[int, ...] = ()  # ids of the robots it touched (a touched robot can be asked who it is)
+    walled: bool = False  # a wall deflected or held the robot on the way (wall_drive)
     stalled: bool = False  # a wall held it short of its goal: it stopped progressing against it
     rounded: bool = False  # after stalling it followed the wall and got closer to the goal (Bug2)
     path: tuple[Point, ...] = ()  # where it went (wall_drive): start, a point every R, the end
@@ -75,6 +79,7 @@ class Controller:
         self.hook = hook or (lambda: None)
         self.tolerance = 0.02 * robot.radius
         self.give_up = GIVE_UP * visibility
+        self._round_side: dict[tuple[int, int], int] = {}  # (robot, body it goes round) -> side
 
     # -- goals ------------------------------------------------------------------------------
     def goal(self, drive: Drive, where: Mapping[int, Point], heading: Mapping[int, float]) -> Point:
@@ -140,6 +145,7 @@ class Controller:
         limit = max_steps or self._step_budget(start, target)
         status = "stuck"
         walls: tuple[int, ...] = ()
+        touched: tuple[int, ...] = ()
         best, since = math.inf, 0
         for _ in range(limit):
             p = w.position(rid)
@@ -149,6 +155,9 @@ class Controller:
                 break
             v = self.robot.velocity_toward(p, target, w.dt)
             nxt = (p[0] + v[0] * w.dt, p[1] + v[1] * w.dt)
+            if self.robot.fast:  # a step longer than the body: judge links where the swept step ends
+                w.set_velocity(rid, *v)
+                nxt = (p[0] + w.velocity(rid)[0] * w.dt, p[1] + w.velocity(rid)[1] * w.dt)
             held = [w.line_of_sight(nxt, q) and math.dist(nxt, q) < self.visibility for q in keep]
             if keep and not (all(held) if keep_all else any(held)):
                 status = "sight"  # a link (keep_all) or the last link is about to break
@@ -158,6 +167,7 @@ class Controller:
             if press is not None and math.hypot(*w.velocity(rid)) < 0.05 * math.hypot(*v):
                 status = press.kind  # pushing against something it already touches
                 walls = (press.sensor,) if press.kind == "wall" else ()
+                touched = (press.other,) if press.kind == "robot" else ()
                 break
             if release is not None and math.dist(p, release) > 2.2 * self.robot.radius:
                 w.set_passes_bases(rid, False)
@@ -167,6 +177,7 @@ class Controller:
             hits = [t for t in w.drain_touches() if t.robot == rid]
             if hits:
                 walls = tuple(t.sensor for t in hits if t.kind == "wall")
+                touched = tuple(t.other for t in hits if t.kind == "robot")
                 if math.dist(w.position(rid), target) <= 0.25 * self.robot.radius:
                     status = "arrived"  # touched something just as it reached its goal
                 else:
@@ -179,7 +190,7 @@ class Controller:
         w.set_driven(rid, False)
         resting = tuple(t.sensor for t in w.touching_walls(rid))
         walls = tuple(sorted(set(walls) | set(resting)))
-        return DriveResult(status, math.dist(start, w.position(rid)), walls)
+        return DriveResult(status, math.dist(start, w.position(rid)), walls, touched)
 
     def wall_drive(
         self,
@@ -190,6 +201,7 @@ class Controller:
         hand: int = 0,
         max_steps: int | None = None,
         give_up: float | None = None,
+        inert: Collection[int] = (),
     ) -> DriveResult:
         """Drive one robot toward target, sliding along the walls it touches; stop at a robot
         contact, on arrival, when its last link to the `keep` points is about to break, or when
@@ -205,8 +217,9 @@ class Controller:
         (counter-clockwise round the obstacle when it hit head-on), -1 the other way. A real
         robot does this with its ring of touch sensors and odometry; no map is involved. The
         `keep` links only say where it came from: it goes on while any robot (or keep slot)
-        still sees it. It backs off a neck narrower than itself. The path is recorded so that
-        a rejected drive can be retraced (`retrace`).
+        still sees it; `inert` robots (dead bodies, 8.1.4) answer nobody and hold no link. It
+        backs off a neck narrower than itself. The path is recorded so that a rejected drive can
+        be retraced (`retrace`).
         """
         w = self.world
         R = self.robot.radius
@@ -218,6 +231,7 @@ class Controller:
         speed = self.robot.max_speed(w.dt)
         status = "stuck"
         touched = stalled = rounded = following = False
+        bumped: tuple[int, ...] = ()  # the robots it touched
         best, since, stall_d, turned = math.inf, 0, math.inf, 0.0
         turns, armed = 1, True  # once the other way round, from where it gave up
         normal: tuple[float, float] | None = None
@@ -249,14 +263,14 @@ class Controller:
             w.set_velocity(rid, *v)
             cut = w.velocity(rid)  # what the walls and bodies it touches let it do this step
             nxt = (p[0] + cut[0] * w.dt, p[1] + cut[1] * w.dt)
-            anchor = self._linked(rid, nxt, anchor, keep)
+            anchor = self._linked(rid, nxt, anchor, keep, inert)
             if keep and anchor is None:
                 status = "sight"  # its last link is about to break
                 break
             press = w.pressed(rid)
             blocked = math.hypot(*cut) < 0.05 * math.hypot(*v)
             if press is not None and press.kind == "robot" and blocked:
-                status = "robot"  # pushing against a robot it already touches
+                status, bumped = "robot", (press.other,)  # pushing against a robot it already touches
                 break
             if press is not None:
                 touched, first = True, first or p
@@ -268,6 +282,7 @@ class Controller:
             hits = [t for t in w.drain_touches() if t.robot == rid]
             if any(h.kind == "robot" for h in hits):
                 status = "arrived" if math.dist(w.position(rid), target) <= 0.25 * R else "robot"
+                bumped = tuple(h.other for h in hits if h.kind == "robot")
                 break
             if hits:
                 touched, first = True, first or w.position(rid)
@@ -304,12 +319,14 @@ class Controller:
         path.append(w.position(rid))
         walls = tuple(sorted({t.sensor for t in w.touching_walls(rid)}))
         return DriveResult(
-            status, math.dist(start, w.position(rid)), walls, touched, stalled, rounded, tuple(path)
+            status, math.dist(start, w.position(rid)), walls, bumped, touched, stalled, rounded, tuple(path)
         )
 
-    def _linked(self, rid: int, p: Point, anchor: Point | None, keep: list[Point]) -> Point | None:
-        """A keep slot or another robot that would still see a robot at p (the one it saw last
-        if it still does); None when no link would hold."""
+    def _linked(
+        self, rid: int, p: Point, anchor: Point | None, keep: list[Point], inert: Collection[int] = ()
+    ) -> Point | None:
+        """A keep slot or another robot (not an `inert` one) that would still see a robot at p
+        (the one it saw last if it still does); None when no link would hold."""
 
         def holds(q: Point) -> bool:
             return math.dist(p, q) < self.visibility and self.world.line_of_sight(p, q)
@@ -321,7 +338,7 @@ class Controller:
                 return q
         w = self.world
         for o in sorted(w.robots_within(p, self.visibility)):
-            if o != rid and holds(w.position(o)):
+            if o != rid and o not in inert and holds(w.position(o)):
                 return w.position(o)
         return None
 
@@ -350,15 +367,20 @@ class Controller:
         return False
 
     def move_all(
-        self, targets: Mapping[int, Point], release: Mapping[int, Point] | None = None
+        self,
+        targets: Mapping[int, Point],
+        release: Mapping[int, Point] | None = None,
+        avoid: bool = False,
     ) -> dict[int, bool]:
         """Drive several robots at once to their targets (the push along a path); returns which
-        arrived. A robot in `release` leaves its base station's collision group once clear of it."""
+        arrived. A robot in `release` leaves its base station's collision group once clear of it.
+        With `avoid`, a robot blocked head-on by a resting body goes round it (dead bodies)."""
         w = self.world
         active = dict(targets)
         for rid in active:
             w.set_driven(rid, True)
         release = dict(release or {})
+        self._round_side.clear()
         arrived = {rid: False for rid in targets}
         progress = {rid: (math.inf, 0) for rid in targets}
         budget = max((self._step_budget(w.position(r), t) for r, t in targets.items()), default=0)
@@ -378,11 +400,16 @@ class Controller:
                     w.set_driven(rid, False)
                     del active[rid]
                     continue
-                w.set_velocity(rid, *self.robot.velocity_toward(p, tgt, w.dt))
+                if avoid:
+                    self._command(rid, p, tgt, active)
+                else:
+                    w.set_velocity(rid, *self.robot.velocity_toward(p, tgt, w.dt))
                 if rid in release and math.dist(p, release[rid]) > 2.2 * self.robot.radius:
                     w.set_passes_bases(rid, False)
                     del release[rid]
             if active:
+                if self.robot.fast:
+                    self._keep_apart(list(active))
                 w.step()
                 self.hook()
         for rid in active:
@@ -392,6 +419,92 @@ class Controller:
                 w.set_passes_bases(rid, False)
         w.drain_touches()
         return arrived
+
+    # -- going round bodies, keeping fast movers apart ---------------------------------------
+    def _command(self, rid: int, p: Point, target: Point, movers: Mapping[int, Point] | None) -> None:
+        """Velocity toward target; with `movers` given, a robot stopped head-on by a body that is
+        not moving itself turns along that body's tangent, toward the target side (a resting or
+        dead robot in the way is gone round, as a real robot steering on its touch sensors does)."""
+        w = self.world
+        v = self.robot.velocity_toward(p, target, w.dt)
+        w.set_velocity(rid, *v)
+        if movers is None:
+            return
+        press = w.pressed(rid)
+        want = math.hypot(*v)
+        if press is None or press.kind != "robot" or press.other in movers:
+            return
+        if math.hypot(*w.velocity(rid)) >= 0.5 * want:
+            return
+        c = w.position(press.other)
+        nx, ny, _ = _unit(c, p)
+        tx, ty = -ny, nx
+        side = self._round_side.get((rid, press.other))
+        if side is None:  # keep the side first chosen: no dithering in front of the body
+            side = 1 if tx * (target[0] - p[0]) + ty * (target[1] - p[1]) >= 0 else -1
+            self._round_side[(rid, press.other)] = side
+        w.set_velocity(rid, side * tx * want, side * ty * want)
+
+    def _keep_apart(self, movers: list[int]) -> None:
+        """Fast regime (a step longer than the body): cut the velocities of two movers whose
+        straight motions this step would bring them closer than 2R (a swept query only sees
+        the other mover where it stands, so two fast movers could otherwise pass through
+        each other)."""
+        if len(movers) < 2:
+            return
+        w = self.world
+        dt, two_r = w.dt, 2.0 * self.robot.radius
+        pos = np.array([w.position(r) for r in movers])
+        disp = np.array([w.velocity(r) for r in movers]) * dt
+        reach = two_r + 2.0 * self.robot.max_speed(dt) * dt
+        scale = np.ones(len(movers))
+        for a, b in cKDTree(pos).query_pairs(reach, output_type="ndarray"):
+            dp, dv = pos[b] - pos[a], disp[b] - disp[a]
+            qa, qb, qc = float(dv @ dv), 2.0 * float(dp @ dv), float(dp @ dp) - two_r * two_r
+            if qa <= 0.0 or qb >= 0.0:  # not approaching
+                continue
+            if qc <= 0.0:
+                t = 0.0  # already touching and closing in
+            else:
+                disc = qb * qb - 4.0 * qa * qc
+                if disc < 0.0:
+                    continue
+                t = (-qb - math.sqrt(disc)) / (2.0 * qa)
+                if t >= 1.0:
+                    continue
+            scale[a], scale[b] = min(scale[a], t), min(scale[b], t)
+        for k in np.flatnonzero(scale < 1.0):
+            vx, vy = disp[k] / dt * scale[k]
+            w.set_velocity(movers[k], float(vx), float(vy))
+
+    def drive_route(self, rid: int, route: list[Point], near: float) -> bool:
+        """Drive one robot through `route` (waypoints that may be other robots' places) to its
+        last point, going round the bodies in the way; a waypoint counts as passed within `near`
+        of it. Returns whether it reached the last point (a robot driving home, 8.1.3)."""
+        w = self.world
+        w.set_driven(rid, True)
+        self._round_side.clear()
+        reached = False
+        for k, point in enumerate(route):
+            last = k == len(route) - 1
+            tol = self.tolerance if last else max(near, 2.5 * self.robot.radius)
+            best, since = math.inf, 0
+            for _ in range(self._step_budget(w.position(rid), point)):
+                p = w.position(rid)
+                dist = math.dist(p, point)
+                if dist <= tol:
+                    reached = last
+                    break
+                if dist < best - 0.05 * self.robot.radius:
+                    best, since = dist, 0
+                elif (since := since + 1) > 60:
+                    break
+                self._command(rid, p, point, {})
+                w.step()
+                self.hook()
+        w.set_driven(rid, False)
+        w.drain_touches()
+        return reached
 
     def _step_budget(self, a: Point, b: Point) -> int:
         per_step = self.robot.max_speed(self.world.dt) * self.world.dt

@@ -134,6 +134,7 @@ class Dispatcher:
         self._waypoints: list[Point] = []  # the roadmap's nodes of the event being handled (leader frame)
         self._frame = Pose(0.0, 0.0, 0.0)  # the leader's true pose (leader frame -> world)
         self._moving: list[int] = []  # cars still driving
+        self.entries: list[dict[str, Any]] = []  # the events handled so far (a run can be stopped)
 
     # -- frames -------------------------------------------------------------------------------
     def _true_pose(self, rid: int) -> Pose:
@@ -149,7 +150,10 @@ class Dispatcher:
     def run(self, events: Sequence[EventSpec]) -> dict[str, Any]:
         """Every event in order of appearance; the `dispatch` part of the state file."""
         order = sorted(range(len(events)), key=lambda i: (events[i].after, i))
-        return {"events": [self.handle(i, events[i]) for i in order]}
+        self.entries = []
+        for i in order:
+            self.entries.append(self.handle(i, events[i]))
+        return {"events": self.entries}
 
     def handle(self, index: int, spec: EventSpec) -> dict[str, Any]:
         """One event: wait for it, detect, localise, place targets, drive, reconstruct."""
@@ -160,9 +164,7 @@ class Dispatcher:
         entry = self._new_entry(index, spec, event, appear)
         view = DispatchView(spec.at, spec.lam, event.radius, "detect")
         rng = np.random.default_rng([self.scn.coverage.seed, _STREAM, index])
-        sensor = EventSensor(
-            self.camera, event, rng, math.radians(self.params.bearing_noise), self.params.intensity_noise
-        )
+        sensor = EventSensor(self.camera, event, rng, self.params.bearing_noise, self.params.intensity_noise)
         readings = {
             rid: sensor.reading(rid) for rid in sorted(self.world.robots_within(spec.at, event.radius))
         }

@@ -68,6 +68,18 @@ class CoverageParams:
     placement_noise: float = 0.0  # r_p (8.2)
     touch_sensors: int = 8  # N_s
     directions: int = 8  # N_a
+    bearing_noise: float = 0.0  # standard deviation of every measured bearing, radians (beyond the thesis)
+    full_check_every: int = 25  # cycles between whole-graph fence checks (8.1.4)
+    frontier_only: bool = True  # forgetting factor: fictitious exceptions skip the fence test (8.1.4)
+    parallel_bases: bool = True  # base stations deploy in the same step (8.1.5, 9.4)
+    relax_junction: bool = True  # relax the mesh where two base stations' networks meet (9.4)
+    # (swarmphys rules) wall-following drives (issue 8): an item a wall stopped gets a second
+    # chance, and a push mover a wall corner holds goes round it
+    second_chances: bool = True
+    # how base stations share a step's work: "share" (a base with no item of its own takes one
+    # too) or "closest" (8.1.5: only items closest to it); unset: share under the swarmphys
+    # rules, closest under the thesis rules
+    source_protocol: str | None = None
 
 
 @dataclass(frozen=True)
@@ -101,7 +113,7 @@ class DispatchParams:
     b: float = 0.5  # in (0, 1)
     epsilon: float = 0.01  # 0 < epsilon << 1
     time_limit: float = 120.0  # simulated seconds a dispatch may take
-    bearing_noise: float = 0.0  # standard deviation of every bearing measurement, degrees
+    bearing_noise: float = 0.0  # standard deviation of every bearing measurement, radians
     intensity_noise: float = 0.0  # standard deviation of the relative error of an intensity reading
 
 
@@ -155,6 +167,7 @@ class Scenario:
 _NOT_FOUND = "no such file or bundled scenario (see `swarmphys scenarios`)"
 _NAME_RE = re.compile(r"[A-Za-z0-9._-]+")
 _RULES = ("swarmphys", "thesis")
+_PROTOCOLS = ("share", "closest")  # coverage.source_protocol (algorithms.coverage.SOURCE_PROTOCOLS)
 
 
 def bundled_scenarios() -> dict[str, Path]:
@@ -254,6 +267,12 @@ def _integer(file: str, key: str, value: Any, minimum: int) -> int:
     if value < minimum:
         raise ScenarioError(file, key, f"must be at least {minimum}, got {value}")
     return int(value)
+
+
+def _boolean(file: str, key: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ScenarioError(file, key, f"expected true or false, got {_show(value)}")
+    return value
 
 
 def _as_point(file: str, key: str, value: Any) -> Point:
@@ -437,6 +456,16 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
     _in_range(file, "coverage.placement_noise", cov.placement_noise, 0.0)
     _integer(file, "coverage.touch_sensors", cov.touch_sensors, 1)
     _integer(file, "coverage.directions", cov.directions, 4)
+    _in_range(file, "coverage.bearing_noise", cov.bearing_noise, 0.0)
+    _integer(file, "coverage.full_check_every", cov.full_check_every, 1)
+    for key in ("frontier_only", "parallel_bases", "relax_junction", "second_chances"):
+        _boolean(file, f"coverage.{key}", getattr(cov, key))
+    if cov.source_protocol is not None and cov.source_protocol not in _PROTOCOLS:
+        raise ScenarioError(
+            file,
+            "coverage.source_protocol",
+            f"expected 'share' or 'closest', got {_show(cov.source_protocol)}",
+        )
 
 
 def _check_events(file: str, events: tuple[EventSpec, ...], free: Any) -> None:
@@ -484,7 +513,7 @@ def _check_dispatch(file: str, d: DispatchParams, radius: float) -> None:
     _in_range(file, "dispatch.b", d.b, 0.0, 1.0, open_lo=True, open_hi=True)
     _in_range(file, "dispatch.epsilon", d.epsilon, 0.0, 1.0, open_lo=True, open_hi=True)
     _in_range(file, "dispatch.time_limit", d.time_limit, 0.0, open_lo=True)
-    _in_range(file, "dispatch.bearing_noise", d.bearing_noise, 0.0, 90.0, open_hi=True)
+    _in_range(file, "dispatch.bearing_noise", d.bearing_noise, 0.0, math.pi / 2, open_hi=True)
     _in_range(file, "dispatch.intensity_noise", d.intensity_noise, 0.0, 1.0, open_hi=True)
 
 

@@ -13,8 +13,6 @@ from PIL import Image
 
 from swarmphys.cli import main
 
-os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-
 
 def test_run_default_complete_writes_state(tmp_path: Path, capsys) -> None:
     state = tmp_path / "s.json"
@@ -51,13 +49,34 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
         (["--out", "run.avi"], ".avi"),
         (["--out", "nowhere/run.mp4"], "does not exist"),
         (["--state", "."], "is a folder"),
+        (["--every", "0"], "--every must be >= 1"),
+        (["--fps", "0"], "--fps and --duration > 0"),
+        (["--max-robots", "0"], "coverage.max_robots: must be at least 1, got 0"),
+        (["--seed", "-1"], "coverage.seed: must be at least 0, got -1"),
+        (["--p-rim", "1.5"], "coverage.p_rim"),
+        (["--p-failure", "-0.1"], "coverage.p_failure"),
+        (["--p-failure", "2"], "coverage.p_failure"),
+        (["--placement-noise", "-0.01"], "coverage.placement_noise"),
+        (["--bearing-noise", "-1"], "coverage.bearing_noise"),
+        (["--full-check-every", "0"], "coverage.full_check_every"),
+        (["--full-check-every", "x"], "invalid int value"),
     ],
 )
 def test_bad_options_exit_2(tmp_path: Path, capsys, monkeypatch, args, needle) -> None:
     monkeypatch.chdir(tmp_path)
     assert main(["run", "--quiet", *args]) == 2
-    assert needle in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_dynamics_options_reach_the_run(tmp_path: Path) -> None:
+    state = tmp_path / "s.json"
+    args = ["run", "--no-video", "--quiet", "--state", str(state), "--p-failure", "0.3", "--seed", "2"]
+    assert main([*args, "--no-frontier-only", "--bearing-noise", "0.01", "--full-check-every", "5"]) == 0
+    m = json.loads(state.read_text())["metrics"]
+    assert m["failed"] > 0
+    assert m["robots"] == m["deployed"] - m["removed"] - m["failed"]
 
 
 def test_gif_and_png_written(tmp_path: Path) -> None:
@@ -66,9 +85,11 @@ def test_gif_and_png_written(tmp_path: Path) -> None:
     with Image.open(out) as im:
         assert im.n_frames > 10
     with Image.open(out.with_suffix(".png")) as im:
-        assert im.size == (960, 720)
+        # the default box 960 x 720 cut to the 25 x 20 room's aspect: the height is the limit
+        w, h = im.size
+        assert h == 720 and w % 16 == 0 and 25 / 20 * (h - 100) < w < 960
     with Image.open(tmp_path / "run-voronoi.png") as im:  # the Voronoi partition beside the video
-        assert im.size == (960, 720)
+        assert im.size == (w, h)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run-voronoi.png", "run.gif", "run.png"]
 
 
@@ -123,6 +144,7 @@ def test_same_seed_same_state_across_processes(tmp_path: Path) -> None:
         (["run", "--bogus"], "unrecognized arguments: --bogus"),
         (["run", "--radius", "x"], "invalid float value: 'x'"),
         (["run", "--rules", "mine"], "invalid choice: 'mine'"),
+        (["run", "--source-protocol", "nearest"], "invalid choice: 'nearest'"),
         ([], "required: command"),
     ],
 )
@@ -135,3 +157,19 @@ def test_bad_cli_options_are_one_line_and_exit_2(capsys, argv, needle) -> None:
 def test_help_returns_0(capsys) -> None:
     assert main(["run", "--help"]) == 0
     assert "--visibility" in capsys.readouterr().out
+
+
+def test_bad_option_in_a_process_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    """The real process, not just main()'s return value: one line on stderr, status 2, no output."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "swarmphys", "run", "--radius", "x", "--state", "s.json"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.splitlines() == [
+        "swarmphys: error: swarmphys run: argument --radius: invalid float value: 'x'"
+        " (see `swarmphys run --help`)"
+    ]
+    assert proc.stdout == "" and list(tmp_path.iterdir()) == []

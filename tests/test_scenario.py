@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 import textwrap
 from dataclasses import replace
 from pathlib import Path
@@ -11,11 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:  # run from anywhere without an install
-    sys.path.insert(0, str(ROOT))
-
-from swarmphys.scenario import (  # noqa: E402
+from swarmphys.scenario import (
     DEFAULT_SCENARIO,
     RobotSpec,
     Scenario,
@@ -25,6 +20,7 @@ from swarmphys.scenario import (  # noqa: E402
     validate,
 )
 
+ROOT = Path(__file__).resolve().parents[1]
 FLOORS = sorted((ROOT / "tests" / "floors").glob("*.toml"))
 
 GOOD = """
@@ -410,6 +406,69 @@ BAD = [
         "visibility = 2.0\n[coverage]\nplacement_noise = -1\n",
         "coverage.placement_noise",
         "at least 0",
+    ),
+    (
+        "bad-bearing-noise",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nbearing_noise = -0.1\n",
+        "coverage.bearing_noise",
+        "at least 0",
+    ),
+    (
+        "bad-full-check",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nfull_check_every = 0\n",
+        "coverage.full_check_every",
+        "at least 1",
+    ),
+    (
+        "float-full-check",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nfull_check_every = 2.5\n",
+        "coverage.full_check_every",
+        "expected an integer",
+    ),
+    (
+        "bad-frontier-only",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nfrontier_only = 1\n",
+        "coverage.frontier_only",
+        "expected true or false",
+    ),
+    (
+        "bad-parallel",
+        "visibility = 2.0\n",
+        'visibility = 2.0\n[coverage]\nparallel_bases = "yes"\n',
+        "coverage.parallel_bases",
+        "expected true or false",
+    ),
+    (
+        "bad-second-chances",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nsecond_chances = 0\n",
+        "coverage.second_chances",
+        "expected true or false",
+    ),
+    (
+        "bad-source-protocol",
+        "visibility = 2.0\n",
+        'visibility = 2.0\n[coverage]\nsource_protocol = "nearest"\n',
+        "coverage.source_protocol",
+        "expected 'share' or 'closest', got 'nearest'",
+    ),
+    (
+        "source-protocol-not-a-string",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nsource_protocol = 1\n",
+        "coverage.source_protocol",
+        "expected 'share' or 'closest', got 1",
+    ),
+    (
+        "bad-p-failure-high",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\np_failure = 1.5\n",
+        "coverage.p_failure",
+        "between 0 and 1",
     ),
     (
         "bad-touch",

@@ -20,19 +20,24 @@ import heapq
 import itertools
 import math
 from collections import deque
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, replace
 
 import networkx as nx
 import numpy as np
 
 from ..snapshot import EdgeKind
+from .hops import repair_after_loss
 from .placement import BisectorDrive, Drive, RayDrive, edge_drive_swarmphys, edge_drive_thesis
 from .rips import angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception, uncovered_sides
 
-__all__ = ["RULES", "CoveragePlanner", "EdgeItem", "Expansion", "GapItem", "Outcome"]
+__all__ = ["RULES", "SOURCE_PROTOCOLS", "CoveragePlanner", "EdgeItem", "Expansion", "GapItem", "Outcome"]
 
 RULES = ("swarmphys", "thesis")
+# How several base stations share the work of a step (8.1.5): "closest" is the thesis's (each
+# base deploys only items closest to it in hops), "share" lets a base with no item of its own
+# take one too (`CoveragePlanner.next_round`). Unset, the swarmphys rules share.
+SOURCE_PROTOCOLS = ("share", "closest")
 _TWO_PI = 2.0 * math.pi
 # A lone-direction probe is not sent within this angle of a neighbour: the apex probes of the
 # two bounding edges have already looked there (their apex lies 60-90 deg off the edge).
@@ -90,11 +95,24 @@ class CoveragePlanner:
     """Chooses the next expansion from bearings, neighbour ids and touch events only."""
 
     def __init__(
-        self, rules: str = "swarmphys", directions: int = 8, seed: int = 1, incremental: bool = True
+        self,
+        rules: str = "swarmphys",
+        directions: int = 8,
+        seed: int = 1,
+        incremental: bool = True,
+        angle_tol: float = 1e-9,
+        frontier_only: bool = False,
+        protocol: str | None = None,
+        second_chances: bool = True,
     ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
+        protocol = protocol or ("share" if rules == "swarmphys" else "closest")
+        if protocol not in SOURCE_PROTOCOLS:
+            raise ValueError(f"protocol must be one of {SOURCE_PROTOCOLS}, got {protocol!r}")
         self.rules = rules
+        self.protocol = protocol
+        self.second_chances = second_chances and rules == "swarmphys"
         self.directions = int(directions)
         self.incremental = incremental
         self._rng = np.random.default_rng(seed)
@@ -116,6 +134,12 @@ class CoveragePlanner:
         self._ids = itertools.count(1)
         self.cycle = 0
         self.full_recomputes = 0
+        self.tol = angle_tol  # angles closer than this to 0 or pi are degenerate (noisy bearings)
+        self.frontier_only = frontier_only  # fictitious exceptions skip the fence test (8.1.4)
+        self.computing: set[int] = set()  # slots that ran a fence test since the caller last cleared it
+        self.full_checks = 0
+        self._unchecked = 0  # fence tests skipped, slots dropped since the last whole-graph check
+        self.made_by: dict[int, Item] = {}  # slot -> the item whose expansion created it
 
     # -- network bookkeeping ---------------------------------------------------------------
     def new_slot(self, base: bool = False) -> int:
@@ -176,7 +200,7 @@ class CoveragePlanner:
         self.wall_memory[slot] += [{r: t - br for r, br in bs.items()} for t in touch_bearings]
         for n in bs:  # sides these touches close are obstacles now, not fence
             a, c = min(slot, n), max(slot, n)
-            for side in uncovered_sides(self.b, a, c):
+            for side in uncovered_sides(self.b, a, c, self.tol):
                 if self._is_obstacle(a, c, side):
                     self.closed.add(EdgeItem(a, c, side))
 
@@ -241,7 +265,12 @@ class CoveragePlanner:
     # -- fence classification (8.1.2) ------------------------------------------------------
     def _classify(self, s: int, n: int) -> None:
         a, c = (s, n) if s < n else (n, s)
-        unc = tuple(uncovered_sides(self.b, a, c))
+        if self.frontier_only and self._exception(a, c):
+            self._uncovered.pop((a, c), None)
+            self._unchecked += 1
+            return
+        self.computing.update((a, c))
+        unc = tuple(uncovered_sides(self.b, a, c, self.tol))
         self._uncovered[(a, c)] = unc
         for side in unc:
             item = EdgeItem(a, c, side)
@@ -285,7 +314,10 @@ class CoveragePlanner:
     def _requeue_stranded(self) -> None:
         for d in [d for d in self._stranded if d in self.hop]:
             for item in sorted(self._stranded.pop(d), key=repr):
-                if item not in self.closed and item not in self._queued and item not in self._hand:
+                if item in self._hand:  # it was waiting for its second chance when cut off
+                    if item not in self.closed:
+                        self._push_later(item)
+                elif item not in self.closed and item not in self._queued:
                     self._push(item, kind=1 if isinstance(item, GapItem) else 0)
 
     def stranded(self) -> int:
@@ -298,7 +330,7 @@ class CoveragePlanner:
         self._heap.clear()
         self._queued.clear()
         self._stranded.clear()
-        fs = fence_subcomplex(self.b, self._is_obstacle)  # Algorithm 3 over the whole network
+        fs = fence_subcomplex(self.b, self._is_obstacle, tol=self.tol)  # Algorithm 3 over the whole network
         self._uncovered = {}
         for a, c, side in sorted(fs.fence | fs.obstacle):
             self._uncovered[(a, c)] = (*self._uncovered.get((a, c), ()), side)
@@ -318,7 +350,7 @@ class CoveragePlanner:
     def _gap_items(self, node: int) -> list[GapItem]:
         step = _TWO_PI / self.directions
         out = []
-        for gap in angular_gaps(self.b, node):
+        for gap in angular_gaps(self.b, node, self.tol):
             if gap.start is None:
                 out += [GapItem(node, -1, m) for m in range(self.directions)]
                 continue
@@ -350,40 +382,51 @@ class CoveragePlanner:
         if item in self.closed:
             return False
         if isinstance(item, EdgeItem):
-            if item.b not in self.b[item.a]:
+            if item.a not in self.b or item.b not in self.b[item.a]:  # a slot left (removed, failed)
                 return False
             if self._is_obstacle(item.a, item.b, item.side):
                 self.closed.add(item)  # (thesis) its robots have touched a wall since it was queued
                 return False
-            return item.side in uncovered_sides(self.b, item.a, item.b)
+            return item.side in uncovered_sides(self.b, item.a, item.b, self.tol)
         if item.node not in self.b:
             return False
         return item in self._gap_items(item.node)
 
     def next_expansion(self) -> Expansion | None:
         """The open fence side nearest a base station in hops (ties: first found); when no fence
-        side is open, the lone-direction probes of angular gaps (F0); None when nothing is
-        open: coverage is complete by the algorithm's own verdict (see `stranded`)."""
+        side is open, the lone-direction probes of angular gaps (F0) are queued, and from then on
+        probes and fence sides come in hop order (a fence side first at equal hops; the baseline
+        re-queues probes only when no fence side is open); None when nothing is open: coverage is
+        complete by the algorithm's own verdict (see `stranded`)."""
         self.cycle += 1
         if not self.incremental:
             self._full_recompute()
         for attempt in range(2):
-            while self._heap:
-                key, kind, _, item = heapq.heappop(self._heap)
-                self._queued.discard(item)
-                if not self._still_open(item):
-                    continue
-                d = self._driver(item)
-                if d not in self.hop:
-                    self._stranded.setdefault(d, set()).add(item)
-                    continue
-                if self.hop[d] != key:
-                    self._push(item, kind)
-                    continue
-                return self._expansion(item, d)
+            got = self._pop_open()
+            if got is not None:
+                return self._expansion(got[0][3], got[1])
             if attempt == 0:
                 self._refill_gaps()
         return self._second_chance()
+
+    def _pop_open(self) -> tuple[tuple[int, int, int, Item], int] | None:
+        """Pop queue entries until one is still open and its driver's hop label is current:
+        (the entry, its driver); None when the queue runs empty."""
+        while self._heap:
+            entry = heapq.heappop(self._heap)
+            key, kind, _, item = entry
+            self._queued.discard(item)
+            if not self._still_open(item):
+                continue
+            d = self._driver(item)
+            if d not in self.hop:
+                self._stranded.setdefault(d, set()).add(item)
+                continue
+            if self.hop[d] != key:
+                self._push(item, kind)
+                continue
+            return entry, d
+        return None
 
     def _expansion(self, item: Item, driver: int) -> Expansion:
         b = self.b
@@ -447,7 +490,7 @@ class CoveragePlanner:
                 self._alt[item] = other
                 self._push(item)
                 return
-        if hand == 0 and outcome.status == "wall":
+        if hand == 0 and outcome.status == "wall" and self.second_chances:
             self._hand[item] = 1
             self._push_later(item)
             return
@@ -458,13 +501,39 @@ class CoveragePlanner:
         d = self._driver(item)
         heapq.heappush(self._later, (self.hop.get(d, math.inf), next(self._seq), item))
 
+    def _second_chances(self) -> list[Expansion]:
+        """A deployment step of several base stations once nothing else is open: each takes the
+        nearest second chance of its own whose path and kept slots no other one of the step
+        involves (as `next_round` chooses first drives); the others wait."""
+        chosen: list[Expansion] = []
+        roots: set[int] = set()
+        busy: set[int] = set()
+        held = []
+        while len(roots) < len(self.bases):
+            exp = self._second_chance()
+            if exp is None:
+                break
+            slots = {*exp.path, *exp.keep}
+            if exp.path[0] in roots or slots & busy:
+                held.append(exp.item)
+                continue
+            roots.add(exp.path[0])
+            busy |= slots
+            chosen.append(exp)
+        for item in held:
+            self._push_later(item)
+        return chosen
+
     def _second_chance(self) -> Expansion | None:
         """The nearest item waiting for its second chance that is still open, if any."""
         while self._later:
             _, _, item = heapq.heappop(self._later)
             d = self._driver(item)
-            if not self._still_open(item) or d not in self.hop:
-                self.closed.add(item)  # covered meanwhile, or cut off: its first drives were its chance
+            if not self._still_open(item):
+                self.closed.add(item)  # covered meanwhile
+                continue
+            if d not in self.hop:  # cut off from every base station: it waits, as first drives do
+                self._stranded.setdefault(d, set()).add(item)
                 continue
             return self._expansion(item, d)
         return None
@@ -481,7 +550,7 @@ class CoveragePlanner:
                     continue
                 unc = self._uncovered.get((a, c))
                 if unc is None:
-                    unc = tuple(uncovered_sides(self.b, a, c))
+                    unc = tuple(uncovered_sides(self.b, a, c, self.tol))
                 if any(EdgeItem(a, c, x) not in self.closed for x in unc):
                     out[(a, c)] = EdgeKind.FENCE
                 elif unc:
@@ -498,3 +567,232 @@ class CoveragePlanner:
 
     def open_items(self) -> int:
         return len(self._queued) + len(self._later)
+
+    # -- slots that leave, the forgetting factor, several base stations (8.1.3-8.1.5) ------
+    def f_distance(self) -> int:
+        """8.1.4's f_distance: hops from a base to the nearest open fence item (the queue's head;
+        a stale head can only make it smaller, i.e. fewer exceptions)."""
+        return self._heap[0][0] if self._heap else 0
+
+    def _exception(self, a: int, c: int) -> bool:
+        """A fictitious exception (8.1.4): both ends at most f_distance - 2 hops from a base."""
+        hop = self.hop
+        return a in hop and c in hop and is_fictitious_exception(hop[a], hop[c], self.f_distance())
+
+    def drop_slot(self, s: int, reopen: bool = False) -> None:
+        """Slot s has left the network (its robot was removed as redundant, or it failed and
+        stopped answering): its neighbours drop their links, hop labels are repaired locally and
+        the edges among its neighbours are tested again (frontier-only: exceptions are not).
+        With `reopen` (a failure) the item whose expansion made the slot may be tried again: it
+        was closed because the slot filled it, and the slot is gone. Base-station slots never
+        leave (7.1.1)."""
+        if s in self.bases:
+            raise ValueError(f"slot {s} is a base station: it cannot leave")
+        made = self.made_by.pop(s, None)
+        if reopen and made is not None:
+            self.closed.discard(made)
+            self._hand.pop(made, None)  # its slot is gone: its drives start afresh
+            node = made.node if isinstance(made, GapItem) else made.a
+            self._gap_dirty.add(node)
+        ns = sorted(self.b.pop(s))
+        for n in ns:
+            self.b[n].pop(s, None)
+            self._uncovered.pop((min(s, n), max(s, n)), None)
+        self.wall_memory.pop(s, None)
+        self._d0.pop(s, None)
+        self._gap_dirty.discard(s)
+        self._gap_dirty.update(ns)
+        self._stranded.pop(s, None)  # every item it drove involves it: gone with it
+        self._unchecked += 1
+        if not self.incremental:
+            self.hop.pop(s, None)
+            return
+        repair_after_loss(self.b, self.hop, self.bases, s, ns)
+        if self._stranded:
+            self._requeue_stranded()
+        members = set(ns)
+        for n in ns:
+            for m in self.b[n]:
+                if m in members and n < m:
+                    self._classify(n, m)
+
+    def full_check(self) -> int:
+        """The periodic whole-graph fence check (8.1.4): every edge is tested, exceptions too, so
+        a hole the frontier-only computation skipped (a robot that failed far from the frontier)
+        is found. Returns how many items it opened. When no test was skipped and no slot left
+        since the last check, the incremental fence is exact and there is nothing to find."""
+        if not self._unchecked:
+            return 0
+        self._unchecked = 0
+        self.full_checks += 1
+        before = len(self._queued)
+        fs = fence_subcomplex(self.b, self._is_obstacle, tol=self.tol)
+        self.closed.update(EdgeItem(*o) for o in fs.obstacle)
+        for a, c, side in sorted(fs.fence):
+            item = EdgeItem(a, c, side)
+            if item not in self.closed and item not in self._queued and item not in self._hand:
+                self._push(item)
+        self._gap_dirty.update(self.b)
+        self.computing.update(self.b)
+        return len(self._queued) - before
+
+    def root(self, s: int) -> int:
+        """The base station whose shortest path reaches slot s (8.1.5's closest source)."""
+        return self.path_to(s)[0]
+
+    def next_round(self, parallel: bool = True) -> list[Expansion]:
+        """One deployment step (8.1.5, 9.4): every base station with an open item of its own
+        (its driver is closest in hops to that base) gets one, all chosen at once; items whose
+        path or kept slots overlap one already chosen wait for the next step. Under the "share"
+        protocol a base left without an item of its own then takes one too (`_share`). With one
+        base station, or `parallel` off, this is exactly `next_expansion`."""
+        if not parallel or len(self.bases) < 2:
+            exp = self.next_expansion()
+            return [] if exp is None else [exp]
+        self.cycle += 1
+        if not self.incremental:
+            self._full_recompute()
+        chosen: list[Expansion] = []
+        roots: set[int] = set()
+        busy: set[int] = set()
+        held = []
+        for attempt in range(2):
+            while len(roots) < len(self.bases):
+                got = self._pop_open()
+                if got is None:
+                    break
+                entry, d = got
+                exp = self._expansion(entry[3], d)
+                slots = {*exp.path, *exp.keep}
+                if exp.path[0] in roots or slots & busy:
+                    held.append(entry)
+                    continue
+                roots.add(exp.path[0])
+                busy |= slots
+                chosen.append(exp)
+            if attempt == 0 and len(roots) < len(self.bases):
+                self._refill_gaps()
+        if self.protocol == "share" and len(roots) < len(self.bases):
+            chosen += self._share(chosen, [entry[3] for entry in held])
+        for entry in held:
+            heapq.heappush(self._heap, entry)
+            self._queued.add(entry[3])
+        if not chosen:  # nothing else open: second chances, one per base station (disjoint)
+            return self._second_chances()
+        return chosen
+
+    def _share(self, chosen: list[Expansion], held: list[Item]) -> list[Expansion]:
+        """The "share" protocol (beyond 8.1.5): each base station left without an item of its
+        own this step takes the open item nearest to it in hops whose drive involves no robot
+        of another drive of the step.
+
+        The base floods a request through the network (hop labels per base, which 8.1.5 assumes
+        a robot can know); other base stations do not pass it on. The first robot it reaches
+        that drives an open item answers if neither it nor a robot its drive keeps in sight
+        drives or is kept by another drive of the step (a driver is nobody's reference, a
+        robot drives once); the request's trail is the push path. The request first goes
+        round the paths of the step (their slots and the slots beside them), so that two pushes
+        would run apart; if that finds nothing it goes anywhere, and the path may come near
+        another expansion's: the pushes of a step are settled after its test drives, when it is
+        known which of them place a robot (most place none): `detour`, `retract`."""
+        taken = {e.item for e in chosen}
+        zones = {s for e in chosen for s in _zone(e)}
+        near = self.beside([e.path for e in chosen])
+        by_driver: dict[int, list[Item]] = {}
+        for item in [*held, *(entry[3] for entry in self._heap)]:
+            if item not in taken and item not in self.closed:
+                by_driver.setdefault(self._driver(item), []).append(item)
+        out: list[Expansion] = []
+        for base in sorted(self.bases - {e.path[0] for e in chosen}):
+            exp = self._nearest_free(base, zones, by_driver, taken, near)
+            exp = exp or self._nearest_free(base, zones, by_driver, taken, set())
+            if exp is not None:
+                taken.add(exp.item)
+                zones |= set(_zone(exp))
+                near |= self.beside([exp.path])
+                out.append(exp)
+        return out
+
+    def beside(self, paths: Iterable[tuple[int, ...]]) -> set[int]:
+        """The slots of `paths` and their neighbours, base stations aside: where another push
+        of the step would run beside them."""
+        return {n for path in paths for s in path for n in (s, *self.b[s]) if n not in self.bases}
+
+    def _flood(self, base: int, avoid: set[int]) -> Iterator[tuple[int, dict[int, int]]]:
+        """Slots in breadth-first order from `base` through no slot of `avoid` nor another base
+        station, each with the search's parent links so far (neighbours in id order)."""
+        parent = {base: base}
+        queue = deque([base])
+        while queue:
+            s = queue.popleft()
+            yield s, parent
+            for n in sorted(self.b[s]):
+                if n not in parent and n not in avoid and n not in self.bases:
+                    parent[n] = s
+                    queue.append(n)
+
+    def _nearest_free(
+        self,
+        base: int,
+        zones: set[int],
+        by_driver: Mapping[int, list[Item]],
+        taken: set[Item],
+        avoid: set[int],
+    ) -> Expansion | None:
+        """The first open item the flood from `base` through no slot of `avoid` reaches whose
+        drive involves no slot of `zones`, pushed along the flood's trail (None: none)."""
+        for s, parent in self._flood(base, avoid):
+            if s in zones:
+                continue
+            for item in sorted(by_driver.get(s, ()), key=_item_order):
+                if item in taken or not self._still_open(item):
+                    continue
+                exp = self._expansion(item, s)
+                if zones.isdisjoint(_zone(exp)):
+                    return replace(exp, path=_trail(parent, s))
+        return None
+
+    def detour(self, exp: Expansion, avoid: set[int]) -> tuple[int, ...] | None:
+        """A shortest path from exp's base station to its driver's slot through no slot of
+        `avoid` (the step's other pushes and the slots next to them) nor another base station;
+        None if there is none."""
+        base, goal = exp.path[0], exp.path[-1]
+        if base in avoid or goal in avoid:
+            return None
+        for s, parent in self._flood(base, avoid):
+            if s == goal:
+                return _trail(parent, s)
+        return None
+
+    def retract(self, slot: int, item: Item) -> None:
+        """An accepted drive whose push cannot run this step (every path to its driver's slot
+        comes near another push): its new slot, perceived by nobody yet, is given up and its item
+        is open again. The step still made progress: its first expansion is never retracted."""
+        if self.b.pop(slot):
+            raise ValueError(f"slot {slot} has links: it was perceived and cannot be retracted")
+        self.wall_memory.pop(slot, None)
+        self._d0.pop(slot, None)
+        self._gap_dirty.discard(slot)
+        self.made_by.pop(slot, None)
+        self.closed.discard(item)
+        self._push(item, kind=1 if isinstance(item, GapItem) else 0)
+
+
+def _trail(parent: Mapping[int, int], s: int) -> tuple[int, ...]:
+    """The path from the flood's base to s along parent links."""
+    path = [s]
+    while parent[path[-1]] != path[-1]:
+        path.append(parent[path[-1]])
+    return tuple(reversed(path))
+
+
+def _zone(exp: Expansion) -> tuple[int, ...]:
+    """The robots a test drive involves: its driver and the slots it keeps in sight."""
+    return (exp.path[-1], *exp.keep)
+
+
+def _item_order(item: Item) -> tuple[int, int, int, int]:
+    """Fence sides before gap probes, then by their fields (a deterministic order)."""
+    if isinstance(item, EdgeItem):
+        return (0, item.a, item.b, item.side)
+    return (1, item.node, item.ref, item.m)
