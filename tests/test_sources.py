@@ -131,7 +131,9 @@ def test_the_idle_base_deploys_in_the_same_physics_steps_and_the_run_is_shorter(
         assert m["coverage_fraction"] >= 0.99
         base2 = max(sim.bases)  # (1, 5): the second base station, slot 2
         from_2 = [e.path for exps in steps for e in exps if e.path[0] == base2]
-        runs[protocol] = (sim.planner.cycle, from_2, both, len(steps))
+        # steps of first drives: second chances (swarmphys, once nothing else is open) come after
+        first = [exps for exps in steps if any(not e.follow for e in exps)]
+        runs[protocol] = (sim.planner.cycle, from_2, both, len(first))
     closest, share = runs["closest"], runs["share"]
     assert closest[1] and all(path == (2,) for path in closest[1])  # only from its own spot
     assert sum(len(path) > 1 for path in share[1]) > share[3] / 2  # pushes into the room

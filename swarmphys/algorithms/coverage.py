@@ -416,8 +416,8 @@ class CoveragePlanner:
             entry = heapq.heappop(self._heap)
             key, kind, _, item = entry
             self._queued.discard(item)
-            if not self._still_open(item):
-                continue
+            if item in self._hand or not self._still_open(item):
+                continue  # (a stale entry of an item waiting for its second chance: `_later`)
             d = self._driver(item)
             if d not in self.hop:
                 self._stranded.setdefault(d, set()).add(item)
@@ -700,7 +700,7 @@ class CoveragePlanner:
         near = self.beside([e.path for e in chosen])
         by_driver: dict[int, list[Item]] = {}
         for item in [*held, *(entry[3] for entry in self._heap)]:
-            if item not in taken and item not in self.closed:
+            if item not in taken and item not in self.closed and item not in self._hand:
                 by_driver.setdefault(self._driver(item), []).append(item)
         out: list[Expansion] = []
         for base in sorted(self.bases - {e.path[0] for e in chosen}):
@@ -775,7 +775,10 @@ class CoveragePlanner:
         self._gap_dirty.discard(slot)
         self.made_by.pop(slot, None)
         self.closed.discard(item)
-        self._push(item, kind=1 if isinstance(item, GapItem) else 0)
+        if item in self._hand:  # a second chance: it waits for its turn again
+            self._push_later(item)
+        else:
+            self._push(item, kind=1 if isinstance(item, GapItem) else 0)
 
 
 def _trail(parent: Mapping[int, int], s: int) -> tuple[int, ...]:
