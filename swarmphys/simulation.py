@@ -394,10 +394,28 @@ class Simulation:
         self.moving = set()
         self.just_placed = placed[-1].driver
         self._observe(changed)
+        for p in placed:
+            if len(p.path) > 2 and p.slot not in self.planner.hop and p.slot in self.robot_at:
+                self._reconnect(p)
         self._track(changed)
         for p in placed:
             if p.outcome.wall_touches and self.planner.rules == "thesis":
                 self.planner.record_walls(p.slot, p.outcome.wall_touches)
+
+    def _reconnect(self, p: _Placed) -> None:
+        """A wall follower placed where its last link was to the slot it left sees nobody if the
+        push could not refill that slot where it was (the mover went round a corner and got
+        stuck): it drives back along its way (odometry) until it sees a robot of the network
+        again, and its slot is where it stops."""
+        rid, hop = p.driver, self.planner.hop
+        self.moving = {rid}
+        for q in reversed(p.path[:-1]):
+            if any(self.slot_of.get(o) in hop for o in self.camera.neighbours(rid)):
+                break
+            self.controller.move_all({rid: q})
+        self.moving = set()
+        self.slot_pos[p.slot] = self.world.position(rid)
+        self._observe([p.slot])
 
     def _alive_positions(self) -> np.ndarray:
         return np.array([self.world.position(r) for r in self.robot_at.values()]).reshape(-1, 2)
