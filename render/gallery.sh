@@ -12,9 +12,11 @@ cd "$HERE"
 "$SW" run sim_006                    --out sim_006.gif           --every 24 --fps 15 --quiet
 "$SW" run ../tests/floors/pillars.toml --out pillars.gif         --every 16 --fps 15 --quiet
 "$SW" run sb                         --out sb.gif                --every 40 --fps 15 --quiet || true  # narrow passages
-# a real building (ROS map) where the fence empties with rooms unvisited: the final PNG hatches
-# what was missed; every run also writes <name>-voronoi.png, the Voronoi partition of its network
-"$SW" run ipa-apartment              --out ipa-apartment.gif     --every 40 --fps 15 --quiet || true
+# real buildings (ROS maps): an apartment and an office floor (issue 8: corridors followed,
+# rooms behind doors entered; the final PNG hatches what was missed); every run also writes
+# <name>-voronoi.png, the Voronoi partition of its network
+"$SW" run ipa-apartment --out ipa-apartment.gif --duration 12 --fps 10 --size 480x360 --quiet || true
+"$SW" run gdc-3ne       --out gdc-3ne.gif       --duration 11 --fps 10 --size 560x360 --quiet || true
 "$ROOT/.venv/bin/python" dispatch_gif.py event-pillar event-pillar.gif   # the dispatch phase (Fig. 10.5)
 "$ROOT/.venv/bin/python" dispatch_gif.py event-25x20 event-25x20.gif     # Figs. 10.1-10.4
 "$SW" run s3                         --out s3-two-bases.gif      --every 6  --fps 15 --quiet  # two sources at once
