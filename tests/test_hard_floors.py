@@ -3,6 +3,7 @@ room behind a door, acute spikes, furnished rooms with pillars near walls and co
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 
@@ -115,3 +116,34 @@ def test_random_rooms_with_pillars_near_walls_and_corners_are_covered(w, h, pill
     # every gap is closed or lets a robot through, so everything is reachable: judged on it
     assert m["unreachable_area"] == pytest.approx(0.0, abs=0.05 * free_space(scn).area)
     assert m["coverage_reachable"] >= 0.99
+
+
+def test_two_base_stations_take_second_chances_in_the_same_step_and_only_at_the_end() -> None:
+    """A corridor 1.0 x 40 with a base at each end (the share protocol, the default): both files
+    grow by second chances in the same steps, and a step never mixes them with first drives."""
+    from dataclasses import replace
+
+    from swarmphys.simulation import Simulation
+
+    one = floors.corridor(1.0, 40.0, R, RV)
+    scn = replace(one, base_stations=(one.base_stations[0], (39.5, 0.5)))
+    sim = Simulation(scn)
+    kinds: list[set[bool]] = []
+    paired = []  # steps in which both base stations drove a second chance
+    round_ = sim.round
+
+    def step(exps):
+        kinds.append({bool(e.follow) for e in exps})
+        if len(exps) == 2 and all(e.follow for e in exps):
+            paired.append({e.path[0] for e in exps})
+        return round_(exps)
+
+    sim.round = step
+    assert sim.run() == (True, "")
+    assert all(len(k) == 1 for k in kinds)  # all first drives or all second chances
+    assert paired and all(len(roots) == 2 for roots in paired)  # one per base station
+    positions = [sim.world.position(r) for r in sim.robot_at.values()]
+    xs = sorted(x for x, _ in positions)
+    assert max(b - a for a, b in itertools.pairwise(xs)) < RV  # no gap in the file
+    assert xs[0] < 1.0 and xs[-1] > 39.0
+    assert len(positions) <= 1.3 * (math.ceil(40.0 / (0.97 * RV)) + 1)

@@ -164,3 +164,25 @@ def test_what_a_second_chance_must_see_to_become_a_slot() -> None:
     # a first drive is judged as before issue 8
     first = Expansion(GapItem(1, -1, 2), (1,), RayDrive(1, 0.0), (1,))
     assert p.accepts(Outcome("sight", True), first) and not p.accepts(Outcome("wall", True), first)
+
+
+def test_a_dead_body_holds_no_link() -> None:
+    corridor = [(-0.5, -0.5), (40.0, -0.5), (40.0, 0.5), (-0.5, 0.5)]
+    w, ctl = _world(_ring(corridor), (0.0, 0.0))
+    w.add_robot(2, *DiscRobot(R).build((2.0, -0.3), 0.0))  # a failed robot's body (8.1.4)
+    res = ctl.wall_drive(1, (10.0, 1.0), [(0.0, 0.0)], hand=1, inert={2})
+    assert res.status == "sight"
+    # only its own link held it: it stopped where that one was about to break, short of where
+    # a link to robot 2 would have let it go (2.0 + r_v, the test above)
+    assert math.dist(w.position(1), (0.0, 0.0)) == pytest.approx(RV, abs=1.0 * R)
+
+
+def test_without_second_chances_an_item_a_wall_stopped_is_closed() -> None:
+    p = CoveragePlanner("swarmphys", directions=4, seed=3, second_chances=False)
+    p.new_slot(base=True)
+    p.observe({1: {}})
+    items = [p.next_expansion() for _ in range(4)]
+    for e in items:
+        p.reject(e.item, Outcome("wall", True))
+    assert p.next_expansion() is None and p.open_items() == 0
+    assert {e.item for e in items} <= p.closed
