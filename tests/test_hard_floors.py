@@ -147,3 +147,44 @@ def test_two_base_stations_take_second_chances_in_the_same_step_and_only_at_the_
     assert max(b - a for a, b in itertools.pairwise(xs)) < RV  # no gap in the file
     assert xs[0] < 1.0 and xs[-1] > 39.0
     assert len(positions) <= 1.3 * (math.ceil(40.0 / (0.97 * RV)) + 1)
+
+
+def test_a_follower_cut_off_by_a_push_that_fell_short_drives_back_into_sight() -> None:
+    """The first second chance in a corridor 0.6 wide ends where only the slot it left sees it.
+    If the push that refills that slot falls short (here its movers do not move at all), the new
+    robot would be cut off: it drives back along its way until it sees the network again."""
+    from swarmphys.simulation import Simulation
+
+    sim = Simulation(floors.corridor(0.6, 40.0, R, RV))
+    ctl = sim.controller
+    try_, push = sim._try, sim._push_paths
+    placed = []
+
+    def try_drive(exp):
+        p = try_(exp)
+        if p is not None and exp.follow and not placed:
+            placed.append(p)
+        return p
+
+    def stuck_push(paths):
+        if len(placed) != 1 or len(paths) != 1:
+            return push(paths)
+        placed.append(None)  # only this push falls short
+        move_all, drive_round = ctl.move_all, ctl.drive_round
+        ctl.move_all = lambda targets, **kw: dict.fromkeys(targets, False)
+        ctl.drive_round = lambda rid, target: False
+        try:
+            return push(paths)
+        finally:
+            ctl.move_all, ctl.drive_round = move_all, drive_round
+
+    sim._try, sim._push_paths = try_drive, stuck_push
+    while len(placed) < 2 and (exps := sim.planner.next_round()):
+        sim.round(exps)
+    assert len(placed) == 2, "no second chance was placed"
+    p = placed[0]
+    assert p.outcome.seen == (p.exp.path[-1],)  # only the slot it left saw it
+    me = sim.world.position(p.driver)
+    others = [sim.world.position(r) for s, r in sim.robot_at.items() if r != p.driver]
+    assert any(math.dist(me, q) < RV and sim.world.line_of_sight(me, q) for q in others)
+    assert p.slot in sim.planner.hop  # back in the network
