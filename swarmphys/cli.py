@@ -79,6 +79,11 @@ def _run_arguments(run: argparse.ArgumentParser) -> None:
             "(swarmphys rules) wall-following drives: a second chance for an item a "
             "wall stopped, push movers round wall corners",
         ),
+        (
+            "screen-second-chances",
+            "(swarmphys rules) no second chance where the first drive met a wall head on that "
+            "robots watch both ways",
+        ),
     ):
         run.add_argument(f"--{flag}", action=argparse.BooleanOptionalAction, default=None, help=what)
     run.add_argument(
@@ -178,6 +183,7 @@ _COVERAGE_OPTIONS = (
     "parallel_bases",
     "relax_junction",
     "second_chances",
+    "screen_second_chances",
     "source_protocol",
 )
 

@@ -76,6 +76,9 @@ class CoverageParams:
     # (swarmphys rules) wall-following drives (issue 8): an item a wall stopped gets a second
     # chance, and a push mover a wall corner holds goes round it
     second_chances: bool = True
+    # (swarmphys rules) no second chance for an item whose first drive met, head on, a wall
+    # the network watches both ways (CoveragePlanner's screen, `coverage._watched`)
+    screen_second_chances: bool = True
     # how base stations share a step's work: "share" (a base with no item of its own takes one
     # too) or "closest" (8.1.5: only items closest to it); unset: share under the swarmphys
     # rules, closest under the thesis rules
@@ -458,7 +461,13 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
     _integer(file, "coverage.directions", cov.directions, 4)
     _in_range(file, "coverage.bearing_noise", cov.bearing_noise, 0.0)
     _integer(file, "coverage.full_check_every", cov.full_check_every, 1)
-    for key in ("frontier_only", "parallel_bases", "relax_junction", "second_chances"):
+    for key in (
+        "frontier_only",
+        "parallel_bases",
+        "relax_junction",
+        "second_chances",
+        "screen_second_chances",
+    ):
         _boolean(file, f"coverage.{key}", getattr(cov, key))
     if cov.source_protocol is not None and cov.source_protocol not in _PROTOCOLS:
         raise ScenarioError(

@@ -29,7 +29,7 @@ from .controller import Controller
 from .footprints import Footprints
 from .outcome import analyse
 from .scenario import Scenario
-from .sensing import Camera
+from .sensing import Camera, wrap_angle
 from .snapshot import Snapshot, StopRequested
 from .world import World
 
@@ -151,6 +151,7 @@ class Simulation:
             # a robot that moves farther than its own size in a physics step cannot follow a wall
             # on its touch ring: it gets no wall-following drives (tiny robots, see DiscRobot.fast)
             second_chances=cov.second_chances and not self.disc.fast,
+            screen=cov.screen_second_chances,
         )
         self.redundancy = RedundancyTracker(tol)
         self.rim_rng = np.random.default_rng([cov.seed, _REMOVAL])
@@ -338,6 +339,7 @@ class Simulation:
             dx, dy = self.place_rng.normal(0.0, r_p, 2)
             goal = (goal[0] + float(dx), goal[1] + float(dy))
         keep = [where[k] for k in exp.keep]
+        start = self.world.position(driver)
         self.moving = {driver}
         t0 = time.perf_counter()
         release = self.bases.get(driver_slot)
@@ -362,6 +364,11 @@ class Simulation:
             tuple(s * 2 * math.pi / self.world.touch_sensors for s in res.wall_sensors),
             res.stalled,
             self._seen(driver, None if from_base else driver_slot) if exp.follow else (),
+            *(
+                self._stop_view(driver, goal, start)
+                if status == "wall" and not exp.follow
+                else ((), None, None)
+            ),
         )
         # A drive stopped by a dead body stays where it stopped, under both rule sets: the dead
         # robot stood where a robot was needed, and its replacement takes the place beside it.
@@ -425,6 +432,19 @@ class Simulation:
         if self._live is not None:
             self._live = metrics.CoverageTracker(self.scn, self.scn.robot.visibility / 8)
             self._track(list(self.robot_at))
+
+    def _stop_view(
+        self, rid: int, goal: tuple[float, float], start: tuple[float, float]
+    ) -> tuple[tuple[tuple[int, float], ...], float, float]:
+        """What a driver a wall stopped knows where it stands, in its own frame: (slot, bearing)
+        of each robot of the network its camera sees, and the bearings of its goal and of the
+        place it started from (odometry of the drive: the controller's record of where it went)."""
+        per = self.camera.perceive(rid)
+        view = tuple(sorted((self.slot_of[o], b) for o, b in per.bearings.items() if o in self.slot_of))
+        (x, y), heading = self.world.position(rid), self.world.angle(rid)
+        goal_b = wrap_angle(math.atan2(goal[1] - y, goal[0] - x) - heading)
+        home_b = wrap_angle(math.atan2(start[1] - y, start[0] - x) - heading)
+        return view, goal_b, home_b
 
     def _seen(self, rid: int, left: int | None = None) -> tuple[int, ...]:
         """Slots whose robots rid sees (its camera, at the end of a drive), and the slot `left`
@@ -852,6 +872,7 @@ def _result(sim: Simulation, complete: bool, reason: str, wall: float) -> Covera
         "free_area": round(bounds["free_area"], 4),
         "physics_steps": sim.world.steps,
         "drives_rejected": sim.rejected,
+        "second_chances_screened": sim.planner.screened,
         "connected": _linked_to_a_base(g, sim.base_robots),
         "min_pair_gap": round(float(metrics.min_pair_gap(bodies, scn.robot.radius)), 6),
         "min_wall_clearance": round(float(metrics.min_wall_clearance(scn, bodies)), 6),

@@ -188,3 +188,34 @@ def test_a_follower_cut_off_by_a_push_that_fell_short_drives_back_into_sight() -
     others = [sim.world.position(r) for s, r in sim.robot_at.items() if r != p.driver]
     assert any(math.dist(me, q) < RV and sim.world.line_of_sight(me, q) for q in others)
     assert p.slot in sim.planner.hop  # back in the network
+
+
+def test_in_an_open_room_the_screen_skips_second_chances_and_changes_nothing_else() -> None:
+    """rect-25x20 has no obstacle: no second chance places a robot there (each drives back), so
+    skipping some must leave every robot where it was without the screen, and the run shorter
+    by exactly the skipped drives: one deployment step each."""
+    import numpy as np
+
+    from swarmphys import load_scenario
+    from swarmphys.simulation import Simulation
+
+    runs = {}
+    for screen in (True, False):
+        sim = Simulation(load_scenario("rect-25x20", screen_second_chances=screen))
+        followed = []
+        try_ = sim._try
+
+        def drive(exp, try_=try_, followed=followed):
+            if exp.follow:
+                followed.append(exp.item)
+            return try_(exp)
+
+        sim._try = drive
+        assert sim.run() == (True, "")
+        where = sorted(tuple(np.round(sim.world.position(r), 6)) for r in sim.robot_at.values())
+        runs[screen] = (followed, sim.planner.screened, sim.planner.cycle, where)
+    (on, screened, cycles_on, where_on), (off, none, cycles_off, where_off) = runs[True], runs[False]
+    assert none == 0 and screened >= 3
+    assert where_on == where_off and len(where_on) == 25
+    assert len(off) - len(on) == screened == cycles_off - cycles_on
+    assert set(on) < set(off)  # the drives kept are drives of the run without the screen

@@ -7,7 +7,7 @@ import math
 import pytest
 from shapely.geometry import LineString, Point, Polygon
 
-from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem, Outcome
+from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem, Outcome, _watched
 from swarmphys.algorithms.placement import RayDrive
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.controller import Controller
@@ -186,3 +186,63 @@ def test_without_second_chances_an_item_a_wall_stopped_is_closed() -> None:
         p.reject(e.item, Outcome("wall", True))
     assert p.next_expansion() is None and p.open_items() == 0
     assert {e.item for e in items} <= p.closed
+
+
+# -- the screen of second chances ------------------------------------------------------------
+def _wall_stop(view: list[float], goal: float, home: float, touches: tuple[float, ...] = (0.0,)) -> Outcome:
+    """A first drive a wall stopped, its wall touched by the sensors at `touches` (degrees, driver
+    frame), seeing robots at bearings `view`, its goal and start at `goal` and `home`."""
+    rad = math.radians
+    return Outcome(
+        "wall",
+        True,
+        tuple(rad(t) for t in touches),
+        view=tuple((10 + k, rad(b)) for k, b in enumerate(view)),
+        goal=rad(goal),
+        home=rad(home),
+    )
+
+
+def test_the_screen_skips_a_wall_met_head_on_with_robots_along_it_both_ways() -> None:
+    """The wall lies across sensor 0 (tangents at +-90 degrees). A room's wall facing a fence
+    side: robots stand beside the stop both ways (here 30 degrees off the wall each way, as the
+    edge's two ends 0.4 r_v either side and 0.23 r_v back would be seen)."""
+    assert _watched(_wall_stop([120.0], goal=0.0, home=-120.0))
+    assert _watched(_wall_stop([125.0, -150.0], goal=10.0, home=180.0))
+    # two sensors pressed (0 and 45 degrees): the wall's normal is their mean, 22.5 degrees
+    assert _watched(_wall_stop([140.0], goal=20.0, home=-100.0, touches=(0.0, 45.0)))
+
+
+def test_the_screen_keeps_a_corridor_end_an_oblique_wall_and_a_blind_stop() -> None:
+    # a file's end in a corridor: robots only behind it (the drive hit the end wall or a side)
+    assert not _watched(_wall_stop([180.0, 170.0], goal=0.0, home=178.0))
+    assert not _watched(_wall_stop([175.0], goal=0.0, home=100.0))  # behind and one side only
+    # a wall met at a slant (a spike's side, a pillar's face): it leads somewhere else
+    assert not _watched(_wall_stop([120.0], goal=45.0, home=-120.0))
+    assert not _watched(_wall_stop([120.0], goal=-40.0, home=-120.0))
+    # robots near one tangent only (a pillar face with a pocket beyond its end)
+    assert not _watched(_wall_stop([100.0, 130.0], goal=0.0, home=150.0))
+    # no touch (a drive a robot stopped) or no odometry: nothing to screen on
+    assert not _watched(Outcome("wall", True, (), view=((3, 2.0), (4, -2.0)), goal=0.0, home=math.pi))
+
+
+@pytest.mark.parametrize("screen", [True, False])
+def test_a_screened_item_closes_without_a_second_chance(screen: bool) -> None:
+    p = CoveragePlanner("swarmphys", directions=4, seed=3, screen=screen)
+    p.new_slot(base=True)
+    p.observe({1: {}})
+    items = [p.next_expansion() for _ in range(4)]
+    watched, blind = _wall_stop([120.0], goal=0.0, home=-120.0), _wall_stop([], goal=0.0, home=180.0)
+    for e in items[:3]:
+        p.reject(e.item, watched)
+    p.reject(items[3].item, blind)
+    later = []
+    while (e := p.next_expansion()) is not None:
+        assert e.follow != 0
+        later.append(e.item)
+        p.reject(e.item, Outcome("stuck", True))
+    if screen:  # three closed at once, counted; only the blind one is followed
+        assert later == [items[3].item] and p.screened == 3
+    else:
+        assert sorted(later, key=repr) == sorted((e.item for e in items), key=repr) and p.screened == 0
+    assert p.open_items() == 0 and {e.item for e in items} <= p.closed

@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 import networkx as nx
 import numpy as np
 
+from ..sensing import wrap_angle
 from ..snapshot import EdgeKind
 from .hops import repair_after_loss
 from .placement import BisectorDrive, Drive, RayDrive, edge_drive_swarmphys, edge_drive_thesis
@@ -45,6 +46,12 @@ GAP_EXCLUSION = math.radians(80.0)
 # The thesis expands from {i} in F0 only for a robot not attached to a fence edge, e.g. the end
 # of a single file in a narrow passage (8.1.4): a gap of at least 240 degrees around it.
 THESIS_LONE_GAP = 4.0 * math.pi / 3.0
+# (swarmphys) The screen of second chances (`_watched`): a first drive a wall stopped head on
+# (the touch ring's normal within SCREEN_HEAD_ON of the goal's bearing; 8 sensors resolve it to
+# 22.5 degrees) with a robot of the network, or the place it started from, seen within
+# SCREEN_ANGLE of each of the wall's two directions gets no second chance.
+SCREEN_HEAD_ON = math.radians(25.0)
+SCREEN_ANGLE = math.radians(75.0)
 
 
 @dataclass(frozen=True, order=True)
@@ -89,6 +96,11 @@ class Outcome:
     wall_touches: tuple[float, ...] = ()  # touch-sensor bearings (driver frame) that hit a wall
     stalled: bool = False  # (a second chance) a wall held the drive short of its goal
     seen: tuple[int, ...] = ()  # (a second chance) slots it sees at the end (robots; the place it left)
+    # (a first drive a wall stopped; all in the driver's frame where it stopped) the robots it sees
+    # there (slot, bearing), and the bearings of its goal and of the place it started from (odometry)
+    view: tuple[tuple[int, float], ...] = ()
+    goal: float | None = None
+    home: float | None = None
 
 
 class CoveragePlanner:
@@ -104,6 +116,8 @@ class CoveragePlanner:
         frontier_only: bool = False,
         protocol: str | None = None,
         second_chances: bool = True,
+        screen: bool = True,
+        share_second_chances: bool = True,
     ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
@@ -113,6 +127,9 @@ class CoveragePlanner:
         self.rules = rules
         self.protocol = protocol
         self.second_chances = second_chances and rules == "swarmphys"
+        self.screen = screen  # skip second chances along walls watched both ways (`_watched`)
+        self.screened = 0  # second chances skipped by the screen
+        self.share_second_chances = share_second_chances  # (share protocol) see `_share_later`
         self.directions = int(directions)
         self.incremental = incremental
         self._rng = np.random.default_rng(seed)
@@ -491,6 +508,10 @@ class CoveragePlanner:
                 self._push(item)
                 return
         if hand == 0 and outcome.status == "wall" and self.second_chances:
+            if self.screen and _watched(outcome):
+                self.screened += 1
+                self.closed.add(item)
+                return
             self._hand[item] = 1
             self._push_later(item)
             return
@@ -504,7 +525,9 @@ class CoveragePlanner:
     def _second_chances(self) -> list[Expansion]:
         """A deployment step of several base stations once nothing else is open: each takes the
         nearest second chance of its own whose path and kept slots no other one of the step
-        involves (as `next_round` chooses first drives); the others wait."""
+        involves (as `next_round` chooses first drives); under the "share" protocol a base left
+        without one then takes the nearest waiting second chance no drive of the step involves
+        (`_share_later`, as `_share` does for first drives); the others wait."""
         chosen: list[Expansion] = []
         roots: set[int] = set()
         busy: set[int] = set()
@@ -520,9 +543,42 @@ class CoveragePlanner:
             roots.add(exp.path[0])
             busy |= slots
             chosen.append(exp)
+        if self.share_second_chances and self.protocol == "share" and chosen and len(roots) < len(self.bases):
+            extra = self._share_later(chosen, held)
+            taken = {e.item for e in extra}
+            held = [item for item in held if item not in taken]
+            chosen += extra
         for item in held:
             self._push_later(item)
         return chosen
+
+    def _share_later(self, chosen: list[Expansion], held: list[Item]) -> list[Expansion]:
+        """The share protocol for second chances: each base station without one this step takes
+        the waiting second chance nearest to it in hops whose drive involves no robot of another
+        drive of the step, pushed along the flood's trail (see `_share`). Those taken leave
+        the waiting list."""
+        waiting = [*held, *(item for _, _, item in self._later)]
+        by_driver: dict[int, list[Item]] = {}
+        for item in waiting:
+            if item in self._hand and item not in self.closed:
+                by_driver.setdefault(self._driver(item), []).append(item)
+        taken = {e.item for e in chosen}
+        zones = {s for e in chosen for s in _zone(e)}
+        near = self.beside([e.path for e in chosen])
+        out: list[Expansion] = []
+        for base in sorted(self.bases - {e.path[0] for e in chosen}):
+            exp = self._nearest_free(base, zones, by_driver, taken, near)
+            exp = exp or self._nearest_free(base, zones, by_driver, taken, set())
+            if exp is not None:
+                taken.add(exp.item)
+                zones |= set(_zone(exp))
+                near |= self.beside([exp.path])
+                out.append(exp)
+        if out:
+            gone = {e.item for e in out}
+            self._later = [entry for entry in self._later if entry[2] not in gone]
+            heapq.heapify(self._later)
+        return out
 
     def _second_chance(self) -> Expansion | None:
         """The nearest item waiting for its second chance that is still open, if any."""
@@ -779,6 +835,34 @@ class CoveragePlanner:
             self._push_later(item)
         else:
             self._push(item, kind=1 if isinstance(item, GapItem) else 0)
+
+
+def _watched(outcome: Outcome) -> bool:
+    """Is the wall that stopped a first drive one that the network watches both ways?
+
+    The touch ring gives the wall's normal (the circular mean of the sensors that hit it) and
+    with it the wall's two directions, 90 degrees either side. The wall is watched both ways
+    when the drive met it head on (the normal within `SCREEN_HEAD_ON` of the goal's bearing:
+    the wall runs across the drive, as a room's wall runs along the fence side facing it) and
+    in each of its two directions, within `SCREEN_ANGLE`, the robot sees a robot of the network
+    or the place it started from (which its robot returns to). Along that wall, then, robots
+    stand either way, their own items reach beyond them, and a wall-following drive from here
+    would pass through space they see, place nothing and drive back: the item closes, as every
+    wall-stopped item did before second chances. At a file's end in a corridor the robots are
+    only behind it, at a wall met obliquely (a spike's side, the face of a pillar met at a slant)
+    the wall leads somewhere the drive was not aimed at: those keep their second chance.
+    Bearings, the touch ring and odometry only, in the driver's own frame."""
+    if not outcome.wall_touches or outcome.goal is None:
+        return False
+    touches = outcome.wall_touches
+    normal = math.atan2(sum(math.sin(t) for t in touches), sum(math.cos(t) for t in touches))
+    if abs(wrap_angle(outcome.goal - normal)) > SCREEN_HEAD_ON:
+        return False
+    seen = [b for _, b in outcome.view] + ([] if outcome.home is None else [outcome.home])
+    return all(
+        any(abs(wrap_angle(b - normal - side * math.pi / 2.0)) <= SCREEN_ANGLE for b in seen)
+        for side in (1, -1)
+    )
 
 
 def _trail(parent: Mapping[int, int], s: int) -> tuple[int, ...]:
