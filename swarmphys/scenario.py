@@ -77,8 +77,9 @@ class CoverageParams:
     # chance, and a push mover a wall corner holds goes round it
     second_chances: bool = True
     # (swarmphys rules) no second chance for an item whose first drive met, head on, a wall
-    # the network watches both ways (CoveragePlanner's screen, `coverage._watched`)
-    screen_second_chances: bool = True
+    # the network watches both ways (CoveragePlanner's screen, `coverage._watched`); off by
+    # default: it saves drives but loses rooms behind doors on real maps (README "Rules")
+    screen_second_chances: bool = False
     # how base stations share a step's work: "share" (a base with no item of its own takes one
     # too) or "closest" (8.1.5: only items closest to it); unset: share under the swarmphys
     # rules, closest under the thesis rules

@@ -219,3 +219,41 @@ def test_in_an_open_room_the_screen_skips_second_chances_and_changes_nothing_els
     assert where_on == where_off and len(where_on) == 25
     assert len(off) - len(on) == screened == cycles_off - cycles_on
     assert set(on) < set(off)  # the drives kept are drives of the run without the screen
+
+
+@pytest.mark.parametrize("protocol", ["share", "closest"])
+def test_a_base_station_without_second_chances_of_its_own_shares_the_others(protocol: str) -> None:
+    """S_3 with bases at (1, 2) and (1, 10): under the share protocol a base left without a
+    second chance of its own takes one nearer (in hops, by a breadth-first search of the
+    network here) to the other base, whose driver and kept robots no other drive of the step
+    involves (their pushes are settled afterwards, `detour`, `retract`); under the
+    closest protocol (8.1.5) a base drives only its own."""
+    from dataclasses import replace
+
+    import networkx as nx
+
+    from swarmphys import load_scenario
+    from swarmphys.scenario import validate
+    from swarmphys.simulation import Simulation
+
+    scn = load_scenario("s3", source_protocol=protocol)
+    sim = Simulation(validate(replace(scn, base_stations=((1.0, 2.0), (1.0, 10.0)))))
+    shared = 0
+    round_ = sim.round
+
+    def step(exps):
+        nonlocal shared
+        if all(e.follow for e in exps):
+            g, bases = sim.planner.graph(), sorted(sim.planner.bases)
+            hops = {b: nx.single_source_shortest_path_length(g, b) for b in bases}
+            for e in exps:
+                d, root = e.path[-1], e.path[0]
+                other = next(b for b in bases if b != root)
+                shared += hops[other].get(d, math.inf) < hops[root][d]
+            zones = [{e.path[-1], *e.keep} for e in exps]  # the robots each test drive involves
+            assert all(a.isdisjoint(b) for a, b in itertools.combinations(zones, 2))
+        return round_(exps)
+
+    sim.round = step
+    assert sim.run() == (True, "")
+    assert (shared > 0) == (protocol == "share")

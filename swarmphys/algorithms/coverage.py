@@ -116,7 +116,7 @@ class CoveragePlanner:
         frontier_only: bool = False,
         protocol: str | None = None,
         second_chances: bool = True,
-        screen: bool = True,
+        screen: bool = False,
         share_second_chances: bool = True,
     ) -> None:
         if rules not in RULES:
