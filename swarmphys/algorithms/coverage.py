@@ -562,18 +562,7 @@ class CoveragePlanner:
         for item in waiting:
             if item in self._hand and item not in self.closed:
                 by_driver.setdefault(self._driver(item), []).append(item)
-        taken = {e.item for e in chosen}
-        zones = {s for e in chosen for s in _zone(e)}
-        near = self.beside([e.path for e in chosen])
-        out: list[Expansion] = []
-        for base in sorted(self.bases - {e.path[0] for e in chosen}):
-            exp = self._nearest_free(base, zones, by_driver, taken, near)
-            exp = exp or self._nearest_free(base, zones, by_driver, taken, set())
-            if exp is not None:
-                taken.add(exp.item)
-                zones |= set(_zone(exp))
-                near |= self.beside([exp.path])
-                out.append(exp)
+        out = self._idle_bases_take(chosen, by_driver)
         if out:
             gone = {e.item for e in out}
             self._later = [entry for entry in self._later if entry[2] not in gone]
@@ -752,12 +741,21 @@ class CoveragePlanner:
         another expansion's: the pushes of a step are settled after its test drives, when it is
         known which of them place a robot (most place none): `detour`, `retract`."""
         taken = {e.item for e in chosen}
-        zones = {s for e in chosen for s in _zone(e)}
-        near = self.beside([e.path for e in chosen])
         by_driver: dict[int, list[Item]] = {}
         for item in [*held, *(entry[3] for entry in self._heap)]:
             if item not in taken and item not in self.closed and item not in self._hand:
                 by_driver.setdefault(self._driver(item), []).append(item)
+        return self._idle_bases_take(chosen, by_driver)
+
+    def _idle_bases_take(
+        self, chosen: list[Expansion], by_driver: Mapping[int, list[Item]]
+    ) -> list[Expansion]:
+        """Each base station without an expansion in `chosen` takes the nearest item of
+        `by_driver` (driver slot -> items) whose drive involves no robot of another drive of the
+        step: its flood first goes round the step's paths, then anywhere (`_nearest_free`)."""
+        taken = {e.item for e in chosen}
+        zones = {s for e in chosen for s in _zone(e)}
+        near = self.beside([e.path for e in chosen])
         out: list[Expansion] = []
         for base in sorted(self.bases - {e.path[0] for e in chosen}):
             exp = self._nearest_free(base, zones, by_driver, taken, near)
