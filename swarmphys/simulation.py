@@ -366,7 +366,7 @@ class Simulation:
             self._seen(driver, None if from_base else driver_slot) if exp.follow else (),
             *(
                 self._stop_view(driver, goal, start)
-                if status == "wall" and not exp.follow
+                if status == "wall" and not exp.follow and self.planner.screen
                 else ((), None, None)
             ),
         )
