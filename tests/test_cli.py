@@ -60,6 +60,11 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
         (["--bearing-noise", "-1"], "coverage.bearing_noise"),
         (["--full-check-every", "0"], "coverage.full_check_every"),
         (["--full-check-every", "x"], "invalid int value"),
+        (["--event", "30,10"], "--event 30,10: at: (30, 10) is not in free space"),
+        (["--event", "20,10,0"], "--event 20,10,0: lambda: must be greater than 0"),
+        (["--event", "20,10,0.001"], "undetectable"),
+        (["--event", "20"], "expected X,Y or X,Y,LAMBDA"),
+        (["--law", "fast"], "invalid choice"),
     ],
 )
 def test_bad_options_exit_2(tmp_path: Path, capsys, monkeypatch, args, needle) -> None:

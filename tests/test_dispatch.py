@@ -170,24 +170,6 @@ def test_an_event_no_robot_senses_ends_with_a_clear_summary(tmp_path: Path, caps
 
 
 @pytest.mark.parametrize(
-    "args, needle",
-    [
-        (["--event", "30,10"], "--event 30,10: at: (30, 10) is not in free space"),
-        (["--event", "20,10,0"], "--event 20,10,0: lambda: must be greater than 0"),
-        (["--event", "20,10,0.001"], "undetectable"),
-        (["--event", "20"], "expected X,Y or X,Y,LAMBDA"),
-        (["--law", "fast"], "invalid choice"),
-    ],
-)
-def test_bad_events_on_the_command_line(tmp_path: Path, capsys, monkeypatch, args, needle) -> None:
-    monkeypatch.chdir(tmp_path)
-    assert main(["run", "--quiet", *args]) == 2
-    err = capsys.readouterr().err
-    assert needle in err and len(err.strip().splitlines()) == 1
-    assert list(tmp_path.iterdir()) == []
-
-
-@pytest.mark.parametrize(
     "table, key, problem",
     [
         ("[[events]]\nat = [2.5, 2.5]\n", "events[0].at", "not in free space"),
