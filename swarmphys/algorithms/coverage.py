@@ -117,7 +117,6 @@ class CoveragePlanner:
         protocol: str | None = None,
         second_chances: bool = True,
         screen: bool = False,
-        share_second_chances: bool = True,
     ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
@@ -129,7 +128,6 @@ class CoveragePlanner:
         self.second_chances = second_chances and rules == "swarmphys"
         self.screen = screen  # skip second chances along walls watched both ways (`_watched`)
         self.screened = 0  # second chances skipped by the screen
-        self.share_second_chances = share_second_chances  # (share protocol) see `_share_later`
         self.directions = int(directions)
         self.incremental = incremental
         self._rng = np.random.default_rng(seed)
@@ -543,7 +541,7 @@ class CoveragePlanner:
             roots.add(exp.path[0])
             busy |= slots
             chosen.append(exp)
-        if self.share_second_chances and self.protocol == "share" and chosen and len(roots) < len(self.bases):
+        if self.protocol == "share" and chosen and len(roots) < len(self.bases):
             extra = self._share_later(chosen, held)
             taken = {e.item for e in extra}
             held = [item for item in held if item not in taken]
