@@ -505,6 +505,9 @@ class CoveragePlanner:
                 self._alt[item] = other
                 self._push(item)
                 return
+        # Beyond the thesis (its 9.3 narrow passages, left as future work in 11.2): closing an
+        # item whatever a probe hits stops coverage at the first corridor wall, door frame or
+        # piece of furniture, so a wall-stopped item waits for a wall-following second chance.
         if hand == 0 and outcome.status == "wall" and self.second_chances:
             if self.screen and _watched(outcome):
                 self.screened += 1
