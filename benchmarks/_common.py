@@ -10,7 +10,7 @@ from dataclasses import replace
 from typing import Any
 
 from swarmphys import run_coverage
-from swarmphys.scenario import Scenario, load_scenario, validate
+from swarmphys.scenario.spec import Scenario, load_scenario, validate
 
 
 def _nice() -> None:
@@ -33,12 +33,12 @@ def metrics(
     scn: Scenario, hexagonal: bool = False, max_cycles: int | None = None, footprints: bool = False
 ) -> dict[str, Any]:
     """The run's metrics; with `hexagonal`, also the hexagonality of its final alive robots'
-    Voronoi cells (share of interior cells with six sides, swarmphys.voronoi) as "hexagonality";
+    Voronoi cells (share of interior cells with six sides, swarmphys.analysis.voronoi) as "hexagonality";
     with `footprints`, how close the expansions of shared steps came (run_coverage)."""
     result = run_coverage(scn, max_cycles=max_cycles, footprints=footprints)
     m = dict(result.metrics)
     if hexagonal:
-        from swarmphys.voronoi import hexagonality, voronoi_cells
+        from swarmphys.analysis.voronoi import hexagonality, voronoi_cells
 
         m["hexagonality"] = hexagonality(voronoi_cells(scn, result.positions()))
     return m

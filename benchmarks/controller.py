@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from swarmphys.algorithms.car_law import LawParams
 from swarmphys.bodies.car import CarState, FrontWheeledCar
-from swarmphys.car_sim import Drive, drive_to
+from swarmphys.control.car_kinematic import Drive, drive_to
+from swarmphys.control.car_law import LawParams
 
 HEADINGS, BEARINGS = 16, 8
 LAWS = ("rough", "heuristic")

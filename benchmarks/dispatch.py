@@ -22,7 +22,7 @@ from dataclasses import replace
 import numpy as np
 
 from swarmphys import load_scenario, run_coverage
-from swarmphys.scenario import Scenario
+from swarmphys.scenario.spec import Scenario
 
 THESIS_LINKS = {3: 7, 5: 5, 6: 1}  # Figs. 10.2-10.4: links left for a triangle, pentagon, hexagon
 

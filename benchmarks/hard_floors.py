@@ -1,7 +1,7 @@
 """Coverage where a probe that hits a wall is not the end of the floor (issue 8): corridors
 narrower than r_v, a T-junction with a room behind a door, a small office, and three random
 families (furnished rooms with pillars near walls and corners, rooms with acute spikes, and the
-pillared rooms of tests/test_run.py's property test). Prints Markdown tables.
+pillared rooms of tests/runs/test_run.py's property test). Prints Markdown tables.
 
     .venv/bin/python benchmarks/hard_floors.py                  # everything, 300 cases a family
     .venv/bin/python benchmarks/hard_floors.py --cases 50 --only furnished,spikes
@@ -17,8 +17,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from swarmphys import floors, run_coverage
-from swarmphys.scenario import CoverageParams, RobotSpec, Scenario, validate
+from swarmphys import run_coverage
+from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
+from tests.floors import builders as floors
 
 WIDTHS = (0.6, 1.0, 1.5, 1.8, 2.0)
 MAX_ROBOTS, MAX_CYCLES = 1500, 6000  # a run that would go on for hours ends incomplete instead
@@ -27,7 +28,7 @@ SECTIONS = ("corridors", "named", *FAMILIES)
 
 
 def pillared_room(seed: int, **coverage: object) -> Scenario:
-    """The distribution of tests/test_run.py::test_random_rooms_with_pillars_are_covered, drawn
+    """The distribution of tests/runs/test_run.py::test_random_rooms_with_pillars_are_covered, drawn
     with numpy: a 12-30 x 10-24 room, up to four square pillars 0.5-2.5 wide (kept off the base)."""
     rng = np.random.default_rng([seed, 803])
     w, h = rng.uniform(12, 30), rng.uniform(10, 24)

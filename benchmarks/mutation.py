@@ -4,7 +4,7 @@ survive the tests. Prints Markdown tables; progress goes to stderr.
     .venv/bin/python benchmarks/mutation.py                       # mutmut, settings [tool.mutmut]
     .venv/bin/python benchmarks/mutation.py --tests-from b76f82d  # the same, tests of a commit
     .venv/bin/python benchmarks/mutation.py --known               # issue 10's six named mutants
-    .venv/bin/python benchmarks/mutation.py --known --only press,margin --all tests/test_run.py
+    .venv/bin/python benchmarks/mutation.py --known --only press,margin --all tests/runs/test_run.py
 
 Everything runs on a temporary copy of the repository (the working tree's files; tests/ from
 --tests-from when given), so no mutant and no mutmut state is left behind. The source is always

@@ -32,9 +32,9 @@ from dataclasses import dataclass
 import pymunk
 
 from swarmphys.bodies.disc import DiscRobot
-from swarmphys.scenario import CoverageParams, RobotSpec, Scenario, validate
-from swarmphys.simulation import run_coverage
-from swarmphys.world import World
+from swarmphys.phases.coverage import run_coverage
+from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
+from swarmphys.world.physics import World
 
 RADIUS = 0.25
 VISIBILITY = 5.0

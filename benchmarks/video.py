@@ -41,11 +41,11 @@ from scale import FLOORS, Floor
 
 import swarmphys
 from swarmphys import load_scenario
-from swarmphys.metrics import coverage_fraction
+from swarmphys.analysis.metrics import coverage_fraction
+from swarmphys.phases.coverage import run_coverage
 from swarmphys.render import Recorder, render_png
 from swarmphys.render.plan import fit_size, frame_plan
-from swarmphys.scenario import Scenario
-from swarmphys.simulation import run_coverage
+from swarmphys.scenario.spec import Scenario
 from swarmphys.snapshot import Snapshot, StopRequested
 
 BEFORE_EVERY, BEFORE_SIZE, BEFORE_HOLD_S = 4, (960, 720), 1.0

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Re-create the bundled real-map scenarios (swarmphys/scenarios/<name>.toml) from the original
+# Re-create the bundled real-map scenarios (swarmphys/scenario/bundled/<name>.toml) from the original
 # ROS maps in this folder. Run from anywhere: bash maps/import.sh
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -7,7 +7,7 @@ ROOT="$(dirname "$HERE")"
 source "$ROOT/scripts/setup.sh"
 cd "$ROOT"   # paths in the files' header comments stay repository-relative
 SP="$ROOT/.venv/bin/swarmphys"
-OUT="swarmphys/scenarios"
+OUT="swarmphys/scenario/bundled"
 "$SP" import-map maps/gdc-3ne/3ne.yaml --name gdc-3ne \
   --description "Real office floor: UT Austin GDC 3rd floor NE wing (ROS SLAM map, BSD)" --radius 0.1 --visibility 2.5 --out "$OUT/gdc-3ne.toml"
 "$SP" import-map maps/aws-hospital/hospital.yaml --name aws-hospital \

@@ -2,7 +2,7 @@
 # Set up (first time) and run every check: lint (ruff), format (ruff format), types (mypy), then
 # the test suite (pytest). Any finding fails the command.
 #   bash scripts/test.sh                 # everything
-#   bash scripts/test.sh tests/test_x.py # the static checks, then one test file
+#   bash scripts/test.sh tests/unit/test_x.py # the static checks, then one test file
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 cd "$ROOT"

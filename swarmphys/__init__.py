@@ -8,15 +8,15 @@ pandas DataFrame out; imported on first use, it brings pandas and dask).
 
 from typing import TYPE_CHECKING, Any
 
-from .api import render_png, run
-from .maps import import_map, load_map
-from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
-from .simulation import CoverageResult, run_coverage
-from .snapshot import Snapshot
-from .state import state_dict, write_state
+from swarmphys.api import render_png, run
+from swarmphys.phases.coverage import CoverageResult, run_coverage
+from swarmphys.scenario.maps import import_map, load_map
+from swarmphys.scenario.spec import Scenario, ScenarioError, bundled_scenarios, load_scenario
+from swarmphys.snapshot import Snapshot
+from swarmphys.state import state_dict, write_state
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .sweeps.runner import sweep
+    from swarmphys.sweeps.runner import sweep
 
 __all__ = [
     "CoverageResult",
@@ -40,7 +40,7 @@ __version__ = "0.1.0"
 def __getattr__(name: str) -> Any:
     """`swarmphys.sweep` without importing pandas and dask for every other use of the package."""
     if name == "sweep":
-        from .sweeps.runner import sweep
+        from swarmphys.sweeps.runner import sweep
 
         return sweep
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

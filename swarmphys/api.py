@@ -15,11 +15,18 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .render.plan import DEFAULT_DURATION, FramePlan, clock_speedup, fit_size, frame_plan, hold_frames
-from .scenario import Scenario, load_scenario
-from .simulation import CoverageResult, run_coverage
-from .snapshot import Snapshot
-from .world import DT
+from swarmphys.phases.coverage import CoverageResult, run_coverage
+from swarmphys.render.plan import (
+    DEFAULT_DURATION,
+    FramePlan,
+    clock_speedup,
+    fit_size,
+    frame_plan,
+    hold_frames,
+)
+from swarmphys.scenario.spec import Scenario, load_scenario
+from swarmphys.snapshot import Snapshot
+from swarmphys.world.physics import DT
 
 __all__ = ["count_steps", "plan_frames", "render_png", "render_voronoi_png", "run", "voronoi_png_path"]
 
@@ -94,7 +101,7 @@ def run(
             scn, on_snapshot=on_snapshot, every=every, progress=progress, incremental=incremental
         )
     else:
-        from .render import Recorder
+        from swarmphys.render import Recorder
 
         assert frame_size is not None  # computed above for every video
         with Recorder(scn, video, fps=fps, size=frame_size, speedup=clock_speedup(every, fps)) as rec:
@@ -116,7 +123,7 @@ def run(
         assert frame_size is not None
         render_png(scn, last, png, size=frame_size)
     if state is not None:
-        from .state import write_state
+        from swarmphys.state import write_state
 
         write_state(result, state)
     return result
@@ -127,7 +134,7 @@ def render_png(
 ) -> Path:
     """A PNG of one frame (any snapshot a run handed to on_snapshot, or result.final)."""
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-    from .render import render_png as _render_png
+    from swarmphys.render import render_png as _render_png
 
     return _render_png(scn, snapshot, path, size=size)
 
@@ -143,8 +150,8 @@ def render_voronoi_png(
 ) -> Path:
     """A PNG of the Voronoi partition (clipped to free space) of the alive robots of a snapshot."""
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-    from .render.voronoi_png import render_voronoi_png as _render
-    from .voronoi import voronoi_cells
+    from swarmphys.analysis.voronoi import voronoi_cells
+    from swarmphys.render.voronoi_png import render_voronoi_png as _render
 
     alive = snapshot.positions[snapshot.alive.astype(bool)]
     return _render(scn, snapshot, voronoi_cells(scn, alive), path, size=size)

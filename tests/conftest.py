@@ -60,3 +60,11 @@ def _no_leaks() -> Iterator[None]:
     if now != files:
         leaks.append(f"files appeared or vanished in the repository: {sorted(now ^ files)}")
     assert not leaks, "; ".join(leaks)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Whole runs (tests/runs/) are slow: `pytest -m "not slow"` is the fast lane of unit tests."""
+    runs = ROOT / "tests" / "runs"
+    for item in items:
+        if runs in Path(item.path).parents:
+            item.add_marker(pytest.mark.slow)

@@ -1,7 +1,7 @@
 """The algorithms: they see robots only through bearings, neighbour ids, touch events, event
 intensities and odometry (what the sensors report), never coordinates."""
 
-from .coverage import CoveragePlanner, Expansion, Outcome
-from .rips import rips_complex
+from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, Outcome
+from swarmphys.algorithms.rips import rips_complex
 
 __all__ = ["CoveragePlanner", "Expansion", "Outcome", "rips_complex"]

@@ -26,11 +26,23 @@ from dataclasses import dataclass, replace
 import networkx as nx
 import numpy as np
 
-from ..sensing import wrap_angle
-from ..snapshot import EdgeKind
-from .hops import repair_after_loss
-from .placement import BisectorDrive, Drive, RayDrive, edge_drive_swarmphys, edge_drive_thesis
-from .rips import angular_gaps, ccw_angle, fence_subcomplex, is_fictitious_exception, uncovered_sides
+from swarmphys.algorithms.hops import repair_after_loss
+from swarmphys.algorithms.placement import (
+    BisectorDrive,
+    Drive,
+    RayDrive,
+    edge_drive_swarmphys,
+    edge_drive_thesis,
+)
+from swarmphys.algorithms.rips import (
+    angular_gaps,
+    ccw_angle,
+    fence_subcomplex,
+    is_fictitious_exception,
+    uncovered_sides,
+)
+from swarmphys.snapshot import EdgeKind
+from swarmphys.world.sensing import wrap_angle
 
 __all__ = ["RULES", "SOURCE_PROTOCOLS", "CoveragePlanner", "EdgeItem", "Expansion", "GapItem", "Outcome"]
 

@@ -20,8 +20,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from ..events import distance_for
-from .detection import EventReading
+from swarmphys.algorithms.detection import EventReading
+from swarmphys.world.events import distance_for
 
 __all__ = ["Localisation", "Pose", "compose", "invert", "localise", "pose_by_carnot", "pose_by_distances"]
 

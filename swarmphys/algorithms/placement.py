@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .rips import Bearings, next_neighbour
+from swarmphys.algorithms.rips import Bearings, next_neighbour
 
 __all__ = [
     "CORNER_ANGLE",

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Iterator, Mapping
 
-from .rips import Bearings, angular_gaps, ccw_angle, uncovered_sides
+from swarmphys.algorithms.rips import Bearings, angular_gaps, ccw_angle, uncovered_sides
 
 __all__ = [
     "DEGENERATE_TOL",

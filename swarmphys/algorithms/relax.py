@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .rips import Bearings, ccw_angle
+from swarmphys.algorithms.rips import Bearings, ccw_angle
 
 __all__ = ["RelaxMove", "local_shape", "relax_move", "spread"]
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..world import World
+from swarmphys.world.physics import World
 
 __all__ = ["Car", "CarState", "FrontWheeledCar"]
 

@@ -10,13 +10,13 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .draw import FrameRenderer
-from .recorder import Recorder
-from .video import VideoWriter, open_writer, save_png
+from swarmphys.render.draw import FrameRenderer
+from swarmphys.render.recorder import Recorder
+from swarmphys.render.video import VideoWriter, open_writer, save_png
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..scenario import Scenario
-    from ..snapshot import Snapshot
+    from swarmphys.scenario.spec import Scenario
+    from swarmphys.snapshot import Snapshot
 
 __all__ = ["FrameRenderer", "Recorder", "VideoWriter", "open_writer", "render_png", "save_png"]
 

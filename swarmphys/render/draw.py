@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from ..scenario import Point, Scenario
-from ..snapshot import DispatchView, EdgeKind, Snapshot
-from ._pg import even, pygame_module
+from swarmphys.render._pg import even, pygame_module
+from swarmphys.scenario.spec import Point, Scenario
+from swarmphys.snapshot import DispatchView, EdgeKind, Snapshot
 
 __all__ = ["COLORS", "EDGE_COLORS", "FrameRenderer", "speed_label"]
 

@@ -16,11 +16,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..world import DT
-from .draw import FrameRenderer, _scenario_points
+from swarmphys.render.draw import FrameRenderer, _scenario_points
+from swarmphys.world.physics import DT
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..scenario import Scenario
+    from swarmphys.scenario.spec import Scenario
 
 __all__ = [
     "DEFAULT_DURATION",

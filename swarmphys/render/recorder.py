@@ -6,12 +6,12 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .draw import FrameRenderer
-from .video import open_writer
+from swarmphys.render.draw import FrameRenderer
+from swarmphys.render.video import open_writer
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..scenario import Scenario
-    from ..snapshot import Snapshot
+    from swarmphys.scenario.spec import Scenario
+    from swarmphys.snapshot import Snapshot
 
 __all__ = ["Recorder"]
 

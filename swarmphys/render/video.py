@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ._pg import even, pygame_module
+from swarmphys.render._pg import even, pygame_module
 
 __all__ = ["SUPPORTED_EXTENSIONS", "VideoWriter", "open_writer", "save_png"]
 

@@ -18,15 +18,15 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..snapshot import StopRequested
-from ..world import DT
-from ._pg import pygame_module
-from .draw import COLORS, FrameRenderer, speed_label
-from .video import save_png
+from swarmphys.render._pg import pygame_module
+from swarmphys.render.draw import COLORS, FrameRenderer, speed_label
+from swarmphys.render.video import save_png
+from swarmphys.snapshot import StopRequested
+from swarmphys.world.physics import DT
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..scenario import Scenario
-    from ..snapshot import Snapshot
+    from swarmphys.scenario.spec import Scenario
+    from swarmphys.snapshot import Snapshot
 
 __all__ = ["HEADLESS_DRIVERS", "NoDisplay", "Viewer", "open_display"]
 

@@ -1,7 +1,7 @@
 """The Voronoi partition of a final network, drawn as the thesis draws it (Figs. 8.8 and 9.3b):
 each robot's cell clipped to free space, six-sided interior cells told apart from the others.
 
-Reads the scenario, a snapshot and the cells (swarmphys.voronoi); changes nothing.
+Reads the scenario, a snapshot and the cells (swarmphys.analysis.voronoi); changes nothing.
 """
 
 from __future__ import annotations
@@ -13,14 +13,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from shapely.geometry import MultiPolygon, Polygon
 
-from ._pg import pygame_module
-from .draw import COLORS, FrameRenderer
-from .video import save_png
+from swarmphys.render._pg import pygame_module
+from swarmphys.render.draw import COLORS, FrameRenderer
+from swarmphys.render.video import save_png
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..scenario import Scenario
-    from ..snapshot import Snapshot
-    from ..voronoi import VoronoiCell
+    from swarmphys.analysis.voronoi import VoronoiCell
+    from swarmphys.scenario.spec import Scenario
+    from swarmphys.snapshot import Snapshot
 
 __all__ = ["CELL_COLORS", "render_voronoi", "render_voronoi_png"]
 

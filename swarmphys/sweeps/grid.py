@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ..scenario import Scenario, ScenarioError, validate
+from swarmphys.scenario.spec import Scenario, ScenarioError, validate
 
 __all__ = [
     "SHORT_NAMES",

@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .. import metrics
-from ..scenario import Scenario
-from .grid import Grid, Value
+from swarmphys.analysis import metrics
+from swarmphys.scenario.spec import Scenario
+from swarmphys.sweeps.grid import Grid, Value
 
 __all__ = [
     "HEATMAPS",

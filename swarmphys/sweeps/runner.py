@@ -22,12 +22,12 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
-from ..scenario import DEFAULT_SCENARIO, Scenario, load_scenario
-from ..state import write_atomic
-from .cluster import connect, total_threads
-from .grid import Cell, Grid, build_grid
-from .table import ResultsTable, finished_runs, read_results
-from .task import RunOutput, RunSpec, run_spec
+from swarmphys.scenario.spec import DEFAULT_SCENARIO, Scenario, load_scenario
+from swarmphys.state import write_atomic
+from swarmphys.sweeps.cluster import connect, total_threads
+from swarmphys.sweeps.grid import Cell, Grid, build_grid
+from swarmphys.sweeps.table import ResultsTable, finished_runs, read_results
+from swarmphys.sweeps.task import RunOutput, RunSpec, run_spec
 
 if TYPE_CHECKING:  # pragma: no cover
     from distributed import Client, Future
@@ -358,7 +358,7 @@ def execute(
     df = df.reset_index(drop=True)
     df.attrs.update(ran=len(todo), kept=kept, plots=[])
     if plots and len(df):
-        from .plots import plot_sweep
+        from swarmphys.sweeps.plots import plot_sweep
 
         df.attrs["plots"] = [str(p) for p in plot_sweep(df, plan.grid, plan.scenario, plan.out)]
     return df

@@ -28,10 +28,10 @@ from typing import Any
 
 # Imported here, not in run_spec: a worker loads them when it unpickles its first RunSpec, so
 # the imports (half a second) never count against a run's time limit.
-from ..api import run
-from ..scenario import Scenario
-from ..state import state_dict
-from .grid import Param, Value, apply_overrides
+from swarmphys.api import run
+from swarmphys.scenario.spec import Scenario
+from swarmphys.state import state_dict
+from swarmphys.sweeps.grid import Param, Value, apply_overrides
 
 __all__ = ["RunOutput", "RunSpec", "RunTimeout", "row_of", "run_spec"]
 

@@ -1,0 +1,86 @@
+"""What the floor lets robots reach at all (thesis 9.3, narrow passages): the region robot centres
+can get to from a base station, and which points of free space a robot there could see.
+
+Ground truth from the floor geometry and the robot size only; no run is involved.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from scipy.spatial import cKDTree
+from shapely.geometry import LineString, MultiPolygon, Point, Polygon
+from shapely.geometry.base import BaseGeometry
+from shapely.ops import unary_union
+
+from swarmphys.analysis.metrics import free_space, visible
+from swarmphys.scenario.spec import Scenario
+
+__all__ = ["coverable", "robot_region"]
+
+
+def robot_region(scn: Scenario) -> Polygon | MultiPolygon:
+    """Where a robot's centre can be and get to from a base station: free space shrunk by R
+    (barriers too), the components that hold a base station."""
+    r = scn.robot.radius
+    shrunk: BaseGeometry = free_space(scn).buffer(-r)
+    if scn.barriers:
+        shrunk = shrunk.difference(unary_union([LineString(b) for b in scn.barriers]).buffer(r))
+    parts = list(getattr(shrunk, "geoms", [shrunk]))
+    # a base is at least R from every wall, so it lies in (or on the edge of) its component
+    reach = 1e-9 * (1.0 + r)
+    keep = [p for p in parts if any(p.distance(Point(b)) <= reach for b in scn.base_stations)]
+    merged = unary_union(keep) if keep else Polygon()
+    return merged if isinstance(merged, Polygon | MultiPolygon) else Polygon()
+
+
+def _stand_points(region: Polygon | MultiPolygon, spacing: float, near: np.ndarray, r_v: float) -> np.ndarray:
+    """Points of the region a robot could stand on, within r_v of some `near` point: a grid of
+    the given spacing inside it, and its outline every `spacing` (so thin parts are not missed)."""
+    minx, miny = near.min(axis=0) - r_v
+    maxx, maxy = near.max(axis=0) + r_v
+    rminx, rminy, rmaxx, rmaxy = region.bounds
+    minx, miny, maxx, maxy = max(minx, rminx), max(miny, rminy), min(maxx, rmaxx), min(maxy, rmaxy)
+    pts = []
+    if maxx > minx and maxy > miny:
+        mx, my = np.meshgrid(
+            np.arange(minx, maxx + spacing, spacing), np.arange(miny, maxy + spacing, spacing)
+        )
+        gx, gy = mx.ravel(), my.ravel()
+        shapely.prepare(region)
+        inside = shapely.contains_xy(region, gx, gy)
+        pts.append(np.column_stack([gx[inside], gy[inside]]))
+    for line in shapely.get_parts(region.boundary):
+        n = max(2, math.ceil(line.length / spacing) + 1)
+        pts.append(
+            shapely.get_coordinates(shapely.line_interpolate_point(line, np.linspace(0, line.length, n)))
+        )
+    allp = np.vstack(pts) if pts else np.zeros((0, 2))
+    if not len(allp):
+        return allp
+    d, _ = cKDTree(near).query(allp, distance_upper_bound=r_v)
+    return allp[np.isfinite(d)]
+
+
+def coverable(scn: Scenario, samples: np.ndarray, region: Polygon | MultiPolygon | None = None) -> np.ndarray:
+    """(s,) bool: a robot standing somewhere in the robot region could see the sample point
+    (within r_v, no wall between). Stand points are sampled every r_v / 10 and along the
+    region's outline, so a point within r_v of the region's edge is found."""
+    samples = np.asarray(samples, dtype=float).reshape(-1, 2)
+    out = np.zeros(len(samples), dtype=bool)
+    region = robot_region(scn) if region is None else region
+    if not len(samples) or region.is_empty:
+        return out
+    # within R of the region is seen from its nearest point of it (the disc of radius R around a
+    # robot centre holds no wall), so only the rest needs sight lines
+    near = region.buffer(scn.robot.radius)
+    shapely.prepare(near)
+    out = shapely.contains_xy(near, samples[:, 0], samples[:, 1])
+    rest = np.flatnonzero(~out)
+    r_v = scn.robot.visibility
+    stands = _stand_points(region, r_v / 10, samples[rest], r_v) if len(rest) else np.zeros((0, 2))
+    if len(stands):
+        out[rest] = visible(scn, samples[rest], stands)
+    return out

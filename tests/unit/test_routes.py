@@ -1,0 +1,136 @@
+"""Routes round walls (beyond the thesis, 10.2): the roadmap, the world's look along a leg, and a
+car driven through the physics round a pillar."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import LineString, Point, Polygon
+
+from swarmphys.algorithms.roadmap import Roadmap, link_midpoints
+from swarmphys.bodies.car import Car, FrontWheeledCar
+from swarmphys.bodies.disc import DiscRobot
+from swarmphys.control.car_follow import CarController
+from swarmphys.control.car_law import LawParams, Odometry
+from swarmphys.world.physics import World
+
+R = 0.25
+MODEL = FrontWheeledCar.for_robot(R)
+PARAMS = LawParams(MODEL.wheelbase, MODEL.max_speed, MODEL.max_reverse)
+ROOM = [(0.0, 0.0), (10.0, 0.0), (10.0, 6.0), (0.0, 6.0)]
+PILLAR = [(4.0, 1.5), (6.0, 1.5), (6.0, 4.5), (4.0, 4.5)]
+SHAPE = Polygon(PILLAR)
+
+
+def _walls() -> list:
+    segs = []
+    for poly in (ROOM, PILLAR):
+        segs += [(poly[k], poly[(k + 1) % len(poly)]) for k in range(len(poly))]
+    return segs
+
+
+def _shapely_clear(a, b, radius: float) -> bool:
+    """Independent oracle: a disc swept from a to b keeps clear of the pillar and the room's walls."""
+    swept = (LineString([a, b]) if a != b else Point(a)).buffer(radius)
+    room = Polygon(ROOM).exterior
+    return not swept.intersects(SHAPE) and not swept.intersects(room)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.tuples(st.floats(0.5, 9.5), st.floats(0.5, 5.5)), st.tuples(st.floats(0.5, 9.5), st.floats(0.5, 5.5))
+)
+def test_world_look_along_a_leg_matches_geometry(a, b) -> None:
+    if SHAPE.contains(Point(a)) or SHAPE.contains(Point(b)):
+        return  # a disc wholly inside the closed pillar meets no wall segment: no claim there
+    radius = 2 * R
+    swept = LineString([a, b]) if a != b else Point(a)
+    gap = min(swept.distance(Polygon(ROOM).exterior), swept.distance(SHAPE))
+    if abs(gap - radius) < 1e-6:
+        return  # grazing: either answer is right
+    assert World(_walls(), R).path_clear(a, b, radius) == _shapely_clear(a, b, radius)
+
+
+def test_world_gap_to_walls_and_robots() -> None:
+    w = World(_walls(), R)
+    w.add_robot(1, *DiscRobot(R).build((2.0, 3.0), 0.0))
+    w.add_robot(2, *DiscRobot(R).build((2.0, 4.0), 0.0))
+    assert w.gap(1, (2.0, 3.0), 5.0) == pytest.approx(1.0 - 2 * R)  # to robot 2's body
+    assert w.gap(1, (2.0, 3.0), 5.0, ignore=frozenset({2})) == pytest.approx(2.0 - R)  # to the pillar
+    assert w.gap(1, (1.0, 1.0), 0.3) == pytest.approx(0.3)  # nothing within reach
+
+
+def _network():
+    """Robots standing round the pillar (as coverage leaves them) and their links."""
+    robots = {1: (2.0, 5.2), 2: (5.0, 5.3), 3: (8.0, 5.2), 4: (2.0, 0.8), 5: (5.0, 0.7), 6: (8.0, 0.8)}
+    links = [(1, 2), (2, 3), (4, 5), (5, 6), (1, 4), (3, 6)]
+    return robots, links
+
+
+def test_roadmap_route_goes_round_the_pillar() -> None:
+    robots, links = _network()
+
+    def clear(a, b) -> bool:
+        return _shapely_clear(a, b, 2 * R)
+
+    roadmap = Roadmap(link_midpoints(robots, links), clear, 5.0)
+    start, goal = (2.5, 3.0), (7.5, 3.0)
+    assert not clear(start, goal)
+    route = roadmap.route(start, goal)
+    assert route is not None and route[-1] == goal and len(route) >= 2
+    legs = [start, *route]
+    assert all(clear(a, b) for a, b in itertools.pairwise(legs))
+    assert roadmap.route(start, (5.0, 3.0)) is None  # inside the pillar: no clear leg reaches it
+    assert roadmap.route(start, (3.0, 2.0)) == [(3.0, 2.0)]  # in sight: straight there
+
+
+def _drive(route, start, heading, guard: bool, seconds: float = 60.0):
+    w = World(_walls(), R)
+    w.add_robot(1, *DiscRobot(R).build(start, heading))
+    w.set_driven(1, True)
+    car = Car(w, 1, MODEL)
+    ctl = CarController(MODEL, "heuristic", PARAMS, route, switch=2 * R, dt=w.dt, margin=0.3 * R)
+    prev, walls = (start[0], start[1], heading), 0
+    for _ in range(round(seconds / w.dt)):
+        x, y = w.position(1)
+        th = w.angle(1)
+        o = Odometry(x, y, th, (x - prev[0]) / w.dt, (y - prev[1]) / w.dt, (th - prev[2]) / w.dt, car.speed)
+        if ctl.arrived(o):
+            break
+        prev = (x, y, th)
+
+        def look(points, x=x, y=y, th=th):
+            c, s = math.cos(th), math.sin(th)
+            return min(w.gap(1, (x + c * px - s * py, y + s * px + c * py), 4 * R) for px, py in points)
+
+        car.command(*ctl.command(o, car.gamma, look if guard else None))
+        press = w.pressed(1)
+        w.step()
+        car.settle()
+        walls += sum(t.kind == "wall" for t in w.drain_touches()) + (
+            press is not None and press.kind == "wall"
+        )
+    return w.position(1), walls
+
+
+def test_a_car_routed_round_a_pillar_reaches_its_target_without_touching() -> None:
+    robots, links = _network()
+    w = World(_walls(), R)
+    roadmap = Roadmap(link_midpoints(robots, links), lambda a, b: w.path_clear(a, b, 2 * R), 5.0)
+    start, goal = (2.5, 3.0), (7.5, 3.0)
+    route = roadmap.route(start, goal)
+    assert route is not None and len(route) >= 2
+    end, walls = _drive(route, start, math.pi / 2, guard=True)
+    assert math.dist(end, goal) <= MODEL.wheelbase
+    assert walls == 0
+
+
+def test_straight_at_it_the_thesis_car_hits_the_pillar() -> None:
+    """10.2: without a route the law drives into the pillar and stays there."""
+    end, walls = _drive([(7.5, 3.0)], (2.5, 3.0), 0.0, guard=False, seconds=20.0)
+    assert walls >= 1
+    assert end[0] < 4.0  # held on the near side of the pillar

@@ -1,0 +1,88 @@
+"""Voronoi cells clipped to free space and hexagonality, against hand-built lattices."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Point
+
+from swarmphys.analysis.voronoi import hexagonality, voronoi_cells
+from swarmphys.scenario.spec import RobotSpec, Scenario
+
+
+def _room(w: float, h: float, obstacles: tuple = ()) -> Scenario:
+    return Scenario(
+        name="room",
+        boundary=((0.0, 0.0), (w, 0.0), (w, h), (0.0, h)),
+        base_stations=((w / 2, h / 2),),
+        robot=RobotSpec(0.1, 1.0),
+        obstacles=obstacles,
+    )
+
+
+def _hex_lattice(w: float, h: float, d: float) -> np.ndarray:
+    pts = []
+    row = 0
+    y = d / 2
+    while y < h:
+        x = d / 2 + (d / 2 if row % 2 else 0.0)
+        while x < w:
+            pts.append((x, y))
+            x += d
+        y += d * math.sqrt(3) / 2
+        row += 1
+    return np.array(pts)
+
+
+def test_hexagonal_lattice_interior_cells_are_all_hexagons() -> None:
+    scn = _room(20, 20)
+    pts = _hex_lattice(20, 20, 1.0)
+    cells = voronoi_cells(scn, pts)
+    # a robot two spacings from every wall has its six lattice neighbours: a regular hexagon of
+    # area sqrt(3)/2 (unit spacing)
+    deep = [c for c in cells if (pts[c.index] > 2).all() and (pts[c.index] < 18).all()]
+    assert len(deep) > 250
+    assert all(c.interior and c.sides == 6 for c in deep)
+    assert all(c.polygon.area == pytest.approx(math.sqrt(3) / 2, rel=1e-9) for c in deep)
+    # cells by the walls may be cut or irregular, but most interior ones are still hexagons
+    assert 0.9 < hexagonality(cells) < 1.0
+
+
+def test_square_lattice_has_no_hexagons() -> None:
+    scn = _room(10, 10)
+    xs = np.arange(0.5, 10, 1.0)
+    pts = np.array([(x, y) for x in xs for y in xs])
+    cells = voronoi_cells(scn, pts)
+    assert hexagonality(cells) == 0.0
+    assert {c.sides for c in cells if c.interior} == {4}
+
+
+def test_cells_tile_free_space_around_an_obstacle() -> None:
+    scn = _room(10, 10, obstacles=(((4.0, 4.0), (6.0, 4.0), (6.0, 6.0), (4.0, 6.0)),))
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(0.2, 9.8, size=(60, 2))
+    pts = pts[~((pts > 4).all(axis=1) & (pts < 6).all(axis=1))]
+    cells = voronoi_cells(scn, pts)
+    assert sum(c.polygon.area for c in cells) == pytest.approx(100.0 - 4.0, rel=1e-9)
+
+
+def test_no_interior_cell_gives_none() -> None:
+    cells = voronoi_cells(_room(4, 4), np.array([[1.0, 1.0], [3.0, 3.0]]))
+    assert hexagonality(cells) is None and len(cells) == 2
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.1, 7.9), st.floats(0.1, 4.9)), min_size=2, max_size=40, unique=True))
+def test_cells_partition_the_room(points) -> None:
+    scn = _room(8, 5)
+    pts = np.array(points)
+    if len(np.unique(np.round(pts, 6), axis=0)) < len(pts):
+        return
+    cells = voronoi_cells(scn, pts)
+    assert sum(c.polygon.area for c in cells) == pytest.approx(40.0, rel=1e-6)
+    for c in cells:  # each robot lies in its own cell
+        assert c.polygon.buffer(1e-9).contains(Point(pts[c.index]))

@@ -1,0 +1,248 @@
+"""The wall-following drive of a second chance (issue 8) and the planner's contract for it."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from shapely.geometry import LineString, Point, Polygon
+
+from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem, Outcome, _watched
+from swarmphys.algorithms.placement import RayDrive
+from swarmphys.bodies.disc import DiscRobot
+from swarmphys.control.drives import Controller
+from swarmphys.world.physics import World
+
+R, RV = 0.1, 2.5
+
+
+def _ring(pts):
+    return [(pts[k], pts[(k + 1) % len(pts)]) for k in range(len(pts))]
+
+
+def _world(walls, start, heading=0.0):
+    w = World(walls, R)
+    w.add_robot(1, *DiscRobot(R).build(start, heading))
+    return w, Controller(w, DiscRobot(R), RV)
+
+
+def _track(ctl: Controller):
+    pts: list[tuple[float, float]] = []
+    ctl.hook = lambda: pts.append(ctl.world.position(1))
+    return pts
+
+
+PILLAR = [(2.0, -0.5), (3.0, -0.5), (3.0, 0.5), (2.0, 0.5)]
+
+
+@pytest.mark.parametrize("hand", [1, -1])
+def test_a_goal_straight_behind_a_pillar_is_reached_round_it(hand: int) -> None:
+    w, ctl = _world(_ring(PILLAR), (0.0, 0.0))
+    goal = (4.5, 0.0)  # straight behind the middle of the face it hits: no slide gets round
+    first = ctl.test_drive(1, goal, [])
+    assert first.status == "wall"  # the drive of the rules before issue 8 stops there
+    w.move_back(1, (0.0, 0.0))
+    pts = _track(ctl)
+    res = ctl.wall_drive(1, goal, [], hand=hand)
+    assert res.status == "arrived" and res.stalled and res.rounded
+    assert math.dist(w.position(1), goal) <= 0.02 * R
+    pillar = Polygon(PILLAR)
+    assert min(pillar.distance(Point(p)) for p in pts) > 0.9 * R  # never inside the pillar
+    # it went round one side: hand +1 counter-clockwise (below), -1 clockwise (above)
+    assert max(-hand * p[1] for p in pts) > 0.5 + 0.9 * R
+
+
+def test_a_goal_beyond_a_long_wall_is_given_up_without_crossing_it() -> None:
+    wall = ((-20.0, 1.0), (20.0, 1.0))
+    w, ctl = _world([wall], (0.0, 0.0))
+    pts = _track(ctl)
+    res = ctl.wall_drive(1, (0.3, 2.4), [], hand=1)
+    assert res.status == "stuck" and res.stalled and not res.rounded
+    assert max(p[1] for p in pts) < 1.0 - 0.9 * R  # on its own side all the way
+    # it gave up once GIVE_UP r_v farther from its goal than where the wall held it
+    held = math.dist((0.3, 1.0 - R), (0.3, 2.4))
+    assert math.dist(w.position(1), (0.3, 2.4)) == pytest.approx(held + 0.3 * RV, abs=2 * R)
+
+
+def test_in_a_corridor_it_follows_the_wall_until_its_last_link_is_about_to_break() -> None:
+    corridor = [(-0.5, -0.5), (40.0, -0.5), (40.0, 0.5), (-0.5, 0.5)]  # 1.0 wide, narrower than r_v
+    w, ctl = _world(_ring(corridor), (0.0, 0.0))
+    a = math.radians(45.0)
+    goal = (0.97 * RV * math.cos(a), 0.97 * RV * math.sin(a))  # into the wall, as a probe goes
+    res = ctl.wall_drive(1, goal, [(0.0, 0.0)], hand=1)
+    assert res.status == "sight" and res.stalled
+    x, y = w.position(1)
+    assert y == pytest.approx(0.5 - R, abs=0.05 * R)  # along the wall
+    assert RV - 1.0 * R <= math.dist((x, y), (0.0, 0.0)) < RV  # at the edge of the link
+
+
+def test_a_link_to_any_robot_of_the_network_keeps_it_going() -> None:
+    corridor = [(-0.5, -0.5), (40.0, -0.5), (40.0, 0.5), (-0.5, 0.5)]
+    w, ctl = _world(_ring(corridor), (0.0, 0.0))
+    w.add_robot(2, *DiscRobot(R).build((2.0, -0.3), 0.0))  # another robot down the corridor
+    res = ctl.wall_drive(1, (10.0, 1.0), [(0.0, 0.0)], hand=1)  # slides along the wall
+    assert res.status == "sight"
+    assert math.dist(w.position(1), (0.0, 0.0)) > RV  # its own link broke long before
+    assert math.dist(w.position(1), (2.0, -0.3)) == pytest.approx(RV, abs=1.0 * R)
+
+
+def test_it_backs_off_a_neck_narrower_than_the_robot_and_retraces_its_way() -> None:
+    # a wall along y = 0.5 and a post whose tip is 1.9 R below it: the neck is too narrow
+    walls = [((-5.0, 0.5), (5.0, 0.5)), ((3.0, 0.5 - 1.9 * R), (3.0, -3.0))]
+    w, ctl = _world(walls, (0.0, 0.0))
+    pts = _track(ctl)
+    res = ctl.wall_drive(1, (3.5, 2.0), [], hand=1)
+    neck = LineString([(3.0, 0.5), (3.0, 0.5 - 1.9 * R)])
+    assert all(neck.distance(Point(p)) > 0.9 * R or p[0] < 3.0 for p in pts)  # never through it
+    assert res.path[0] == (0.0, 0.0) and len(res.path) > 2
+    assert ctl.retrace(1, res.path)
+    assert math.dist(w.position(1), (0.0, 0.0)) <= 1.0 * R
+
+
+def test_wall_normal_points_away_from_what_it_touches() -> None:
+    w, _ = _world([((-5.0, 0.0), (5.0, 0.0)), ((0.0, -5.0), (0.0, 5.0))], (2.0, R))
+    nx, ny = w.wall_normal(1)
+    assert (nx, ny) == pytest.approx((0.0, 1.0))
+    w.move_back(1, (R, R))  # in the corner: the bisector
+    assert w.wall_normal(1) == pytest.approx((math.sqrt(0.5), math.sqrt(0.5)))
+    w.move_back(1, (2.0, 2.0))
+    assert w.wall_normal(1) is None
+
+
+# -- the planner's side: second chances ---------------------------------------------------------
+
+
+def _lone_planner(rules: str = "swarmphys") -> CoveragePlanner:
+    p = CoveragePlanner(rules, directions=4, seed=3)
+    p.new_slot(base=True)  # one robot alone: four lone-direction probes, nothing else
+    p.observe({1: {}})
+    return p
+
+
+def test_an_item_a_wall_stopped_comes_back_once_following_the_wall_then_closes() -> None:
+    p = _lone_planner()
+    first = [p.next_expansion() for _ in range(4)]
+    assert all(e is not None and e.follow == 0 for e in first)
+    probe = first[0].item
+    p.reject(probe, Outcome("wall", True))  # a wall stopped it: a second chance later
+    for e in first[1:]:
+        p.reject(e.item, Outcome("stuck", True))  # not a wall: closed for good
+    assert probe not in p.closed
+    again = p.next_expansion()  # nothing else is open: the second chance
+    assert again is not None and again.item == probe and again.follow == 1
+    p.reject(probe, Outcome("stuck", True, stalled=True))  # the wall held it both ways round
+    assert probe in p.closed
+    assert p.next_expansion() is None and p.open_items() == 0
+
+
+def test_the_thesis_rules_give_no_second_chance() -> None:
+    p = _lone_planner("thesis")
+    items = [p.next_expansion() for _ in range(4)]
+    for e in items:
+        p.reject(e.item, Outcome("wall", True))
+    assert p.next_expansion() is None
+    assert {e.item for e in items} <= p.closed
+
+
+def test_what_a_second_chance_must_see_to_become_a_slot() -> None:
+    p = _lone_planner()
+    exp = p.next_expansion()
+    p.reject(exp.item, Outcome("wall", True))
+    for _ in range(3):
+        p.reject(p.next_expansion().item, Outcome("stuck", True))
+    second = p.next_expansion()
+    assert second.follow == 1 and second.keep == (1,)
+    # at the edge of every link (no robot of the network would see one step on): a robot there
+    assert p.accepts(Outcome("sight", True, stalled=True, seen=(1,)), second)
+    assert not p.accepts(Outcome("sight", True, stalled=True, seen=()), second)  # cut off
+    assert not p.accepts(Outcome("sight", False, stalled=True, seen=(1,)), second)  # no room
+    # at its goal, round the obstacle: only if no robot but those it was sent from sees it
+    assert p.accepts(Outcome("arrived", True, stalled=True, seen=(1,)), second)
+    assert not p.accepts(Outcome("arrived", True, stalled=True, seen=(1, 7)), second)
+    # gave up or wedged: it was in covered space all along
+    assert not p.accepts(Outcome("stuck", True, stalled=True, seen=(1,)), second)
+    # a first drive is judged as before issue 8
+    first = Expansion(GapItem(1, -1, 2), (1,), RayDrive(1, 0.0), (1,))
+    assert p.accepts(Outcome("sight", True), first) and not p.accepts(Outcome("wall", True), first)
+
+
+def test_a_dead_body_holds_no_link() -> None:
+    corridor = [(-0.5, -0.5), (40.0, -0.5), (40.0, 0.5), (-0.5, 0.5)]
+    w, ctl = _world(_ring(corridor), (0.0, 0.0))
+    w.add_robot(2, *DiscRobot(R).build((2.0, -0.3), 0.0))  # a failed robot's body (8.1.4)
+    res = ctl.wall_drive(1, (10.0, 1.0), [(0.0, 0.0)], hand=1, inert={2})
+    assert res.status == "sight"
+    # only its own link held it: it stopped where that one was about to break, short of where
+    # a link to robot 2 would have let it go (2.0 + r_v, the test above)
+    assert math.dist(w.position(1), (0.0, 0.0)) == pytest.approx(RV, abs=1.0 * R)
+
+
+def test_without_second_chances_an_item_a_wall_stopped_is_closed() -> None:
+    p = CoveragePlanner("swarmphys", directions=4, seed=3, second_chances=False)
+    p.new_slot(base=True)
+    p.observe({1: {}})
+    items = [p.next_expansion() for _ in range(4)]
+    for e in items:
+        p.reject(e.item, Outcome("wall", True))
+    assert p.next_expansion() is None and p.open_items() == 0
+    assert {e.item for e in items} <= p.closed
+
+
+# -- the screen of second chances ------------------------------------------------------------
+def _wall_stop(view: list[float], goal: float, home: float, touches: tuple[float, ...] = (0.0,)) -> Outcome:
+    """A first drive a wall stopped, its wall touched by the sensors at `touches` (degrees, driver
+    frame), seeing robots at bearings `view`, its goal and start at `goal` and `home`."""
+    rad = math.radians
+    return Outcome(
+        "wall",
+        True,
+        tuple(rad(t) for t in touches),
+        view=tuple((10 + k, rad(b)) for k, b in enumerate(view)),
+        goal=rad(goal),
+        home=rad(home),
+    )
+
+
+def test_the_screen_skips_a_wall_met_head_on_with_robots_along_it_both_ways() -> None:
+    """The wall lies across sensor 0 (tangents at +-90 degrees). A room's wall facing a fence
+    side: robots stand beside the stop both ways (here 30 degrees off the wall each way, as the
+    edge's two ends 0.4 r_v either side and 0.23 r_v back would be seen)."""
+    assert _watched(_wall_stop([120.0], goal=0.0, home=-120.0))
+    assert _watched(_wall_stop([125.0, -150.0], goal=10.0, home=180.0))
+    # two sensors pressed (0 and 45 degrees): the wall's normal is their mean, 22.5 degrees
+    assert _watched(_wall_stop([140.0], goal=20.0, home=-100.0, touches=(0.0, 45.0)))
+
+
+def test_the_screen_keeps_a_corridor_end_an_oblique_wall_and_a_blind_stop() -> None:
+    # a file's end in a corridor: robots only behind it (the drive hit the end wall or a side)
+    assert not _watched(_wall_stop([180.0, 170.0], goal=0.0, home=178.0))
+    assert not _watched(_wall_stop([175.0], goal=0.0, home=100.0))  # behind and one side only
+    # a wall met at a slant (a spike's side, a pillar's face): it leads somewhere else
+    assert not _watched(_wall_stop([120.0], goal=45.0, home=-120.0))
+    assert not _watched(_wall_stop([120.0], goal=-40.0, home=-120.0))
+    # robots near one tangent only (a pillar face with a pocket beyond its end)
+    assert not _watched(_wall_stop([100.0, 130.0], goal=0.0, home=150.0))
+    # no touch (a drive a robot stopped) or no odometry: nothing to screen on
+    assert not _watched(Outcome("wall", True, (), view=((3, 2.0), (4, -2.0)), goal=0.0, home=math.pi))
+
+
+@pytest.mark.parametrize("screen", [True, False])
+def test_a_screened_item_closes_without_a_second_chance(screen: bool) -> None:
+    p = CoveragePlanner("swarmphys", directions=4, seed=3, screen=screen)
+    p.new_slot(base=True)
+    p.observe({1: {}})
+    items = [p.next_expansion() for _ in range(4)]
+    watched, blind = _wall_stop([120.0], goal=0.0, home=-120.0), _wall_stop([], goal=0.0, home=180.0)
+    for e in items[:3]:
+        p.reject(e.item, watched)
+    p.reject(items[3].item, blind)
+    later = []
+    while (e := p.next_expansion()) is not None:
+        assert e.follow != 0
+        later.append(e.item)
+        p.reject(e.item, Outcome("stuck", True))
+    if screen:  # three closed at once, counted; only the blind one is followed
+        assert later == [items[3].item] and p.screened == 3
+    else:
+        assert sorted(later, key=repr) == sorted((e.item for e in items), key=repr) and p.screened == 0
+    assert p.open_items() == 0 and {e.item for e in items} <= p.closed
