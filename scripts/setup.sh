@@ -1,17 +1,20 @@
-# Sourced by run.sh and test.sh: create .venv with Python >= 3.11 when missing, install swarmphys.
+# Sourced by run.sh and test.sh: create .venv with Python >= 3.11 when missing and install
+# swarmphys into it, with the extras named in SWARMPHYS_EXTRAS ("" = the runtime only, what
+# `swarmphys run` needs; test.sh asks for "test,dev"). Each set of extras installs once.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PY="${PYTHON:-python3}"
+EXTRAS="${SWARMPHYS_EXTRAS:-}"
 if [ ! -x "$ROOT/.venv/bin/python" ]; then
   "$PY" -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "swarmphys needs Python >= 3.11")'
   "$PY" -m venv "$ROOT/.venv"
 fi
-STAMP="$ROOT/.venv/.swarmphys-installed"
+STAMP="$ROOT/.venv/.swarmphys-installed${EXTRAS:+-${EXTRAS//,/-}}"
 if [ ! -f "$STAMP" ] || [ "$ROOT/pyproject.toml" -nt "$STAMP" ]; then
-  echo "swarmphys: installing into $ROOT/.venv (first run only) ..." >&2
+  echo "swarmphys: installing into $ROOT/.venv${EXTRAS:+ with extras [$EXTRAS]} (once) ..." >&2
   LOG="$ROOT/.venv/install.log"
-  if ! { "$ROOT/.venv/bin/python" -m pip install --upgrade pip \
-         && "$ROOT/.venv/bin/python" -m pip install -e "$ROOT[test,dev]"; } >"$LOG" 2>&1; then
+  if ! "$ROOT/.venv/bin/python" -m pip install --disable-pip-version-check -q \
+         -e "$ROOT${EXTRAS:+[$EXTRAS]}" >"$LOG" 2>&1; then
     tail -n 30 "$LOG" >&2
     echo "swarmphys: installation failed; full log in $LOG" >&2
     exit 1

@@ -4,13 +4,13 @@
 #   bash scripts/test.sh                 # everything
 #   bash scripts/test.sh tests/unit/test_x.py # the static checks, then one test file
 set -euo pipefail
-source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+SWARMPHYS_EXTRAS="test,dev" source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 cd "$ROOT"
 BIN="$ROOT/.venv/bin"
 echo "== ruff check" >&2
-"$BIN/ruff" check swarmphys tests benchmarks render
+"$BIN/ruff" check swarmphys tests benchmarks scripts
 echo "== ruff format --check" >&2
-"$BIN/ruff" format --check swarmphys tests benchmarks render
+"$BIN/ruff" format --check swarmphys tests benchmarks scripts
 echo "== mypy" >&2
 "$BIN/mypy"
 echo "== pytest" >&2

@@ -1,11 +1,11 @@
 """The sweep of the narrow-passage scenario S_B (thesis 9.3) over radius x visibility, both rule sets.
 
-    nice -n 10 .venv/bin/python render/sweep_sb.py [--workers 2]
+    nice -n 10 .venv/bin/python scripts/sweep_sb.py [--workers 2] [--out out/sb-sweep]
 
-Runs (or resumes) the sweep into render/sb-sweep/ (results.csv, sweep.json and the standard
-plots; the state files in runs/ are not kept in git) and draws render/sb-sweep.png: ground-truth
-coverage for each rule set with the thesis's limit r_v + phi = w for each passage width w of S_B
-(2, 3, 4, 5), and a map of where each rule set covers the floor.
+Runs (or resumes) the sweep into --out (results.csv, sweep.json, the state files and the standard
+plots; out/ is not kept in git) and draws two pictures into render/: sb-sweep-coverage.png,
+ground-truth coverage for each rule set with the thesis's limit r_v + phi = w for each passage
+width w of S_B (2, 3, 4, 5), and sb-sweep-rules.png, a map of where each rule set covers the floor.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import swarmphys
 from swarmphys.sweeps.grid import build_grid
 from swarmphys.sweeps.plots import HEATMAPS, cell_edges, cell_means, heatmap_figure
 
-HERE = Path(__file__).resolve().parent
+PICTURES = Path(__file__).resolve().parent.parent / "render"
 PASSAGES = (2.0, 3.0, 4.0, 5.0)  # widths of S_B's passages (left 3, right 4, up 2, down 5)
 RADIUS, VISIBILITY, SEEDS = "0.05:0.55:6", "1.5:6:6", 2
 COVERED = 0.99  # a run "covers" the floor when ground truth reaches this
@@ -77,8 +77,9 @@ def comparison(df, grid, out: Path) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default="out/sb-sweep", help="the sweep's folder (resumed when it exists)")
     a = ap.parse_args()
-    folder = HERE / "sb-sweep"
+    folder = Path(a.out)
     rules = {"coverage.rules": "thesis,swarmphys"}
     df = swarmphys.sweep(
         "sb", out=folder, radius=RADIUS, visibility=VISIBILITY, seeds=SEEDS, params=rules,
@@ -88,9 +89,9 @@ def main() -> None:
     grid = build_grid(scn, radius=RADIUS, visibility=VISIBILITY, seeds=SEEDS, params=rules)
     spec = next(h for h in HEATMAPS if h.column == "coverage_fraction")
     fig = heatmap_figure(df, grid, spec, overlay=passage_limits, scenario_name="sb")
-    fig.savefig(HERE / "sb-sweep-coverage.png", dpi=110)
+    fig.savefig(PICTURES / "sb-sweep-coverage.png", dpi=110)
     plt.close(fig)
-    comparison(df, grid, HERE / "sb-sweep-rules.png")
+    comparison(df, grid, PICTURES / "sb-sweep-rules.png")
     print(f"{len(df)} runs, {int((df['error'] != '').sum())} errors; wrote render/sb-sweep-*.png")
 
 

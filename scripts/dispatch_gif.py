@@ -1,7 +1,7 @@
 """A GIF of a scenario's dispatch phase: the covered network held for a moment, then every
-physics step or two of the cars (the CLI's video has the whole run; this one is for the README).
+physics step or two of the cars (the CLI's video has the whole run; this one is for the README and docs).
 
-    .venv/bin/python render/dispatch_gif.py event-pillar render/event-pillar.gif [--every 2] [--fps 15]
+    .venv/bin/python scripts/dispatch_gif.py event-pillar render/event-pillar.gif [--every 2] [--fps 15]
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Re-take render/window.png, the README's screenshot of the live window: hall-100x60 under
+# Re-take render/window.png, the docs' screenshot of the live window: hall-100x60 under
 # Xvfb, paused part-way through coverage (needs Debian's xvfb, xdotool and imagemagick).
-#   bash render/window.sh [SECONDS]   # how long it runs before the pause (default 8)
+#   bash scripts/window.sh [SECONDS]   # how long it runs before the pause (default 8)
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-source "$HERE/../scripts/setup.sh"
+source "$HERE/setup.sh"
 WAIT="${1:-8}"
 TMP="$(mktemp -d)"
 exec 3< <(Xvfb -displayfd 1 -screen 0 1280x800x24 -nolisten tcp 2>/dev/null)
@@ -21,7 +21,7 @@ xdotool windowfocus --sync "$WID"
 sleep "$WAIT"
 xdotool key space
 sleep 0.5
-import -window "$WID" "$HERE/window.png"
+import -window "$WID" "$ROOT/render/window.png"
 xdotool key q
 wait "$RUN" || true
-echo "wrote $HERE/window.png" >&2
+echo "wrote $ROOT/render/window.png" >&2
