@@ -10,7 +10,7 @@ from dataclasses import replace
 from typing import Any
 
 from swarmphys import run_coverage
-from swarmphys.scenario.spec import Scenario, load_scenario, validate
+from swarmphys.scenario import Scenario, load_scenario, validate
 
 
 def _nice() -> None:

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from swarmphys.bodies.car import CarState, FrontWheeledCar
-from swarmphys.control.car_kinematic import Drive, drive_to
+from swarmphys.control.car_kinematic import KinematicDrive, drive_to
 from swarmphys.control.car_law import LawParams
 
 HEADINGS, BEARINGS = 16, 8
@@ -27,7 +27,7 @@ LAWS = ("rough", "heuristic")
 
 
 def grid(model: FrontWheeledCar, params: LawParams, distances: list[float], limit: float) -> dict:
-    """(law, distance, heading index, bearing index) -> Drive."""
+    """(law, distance, heading index, bearing index) -> KinematicDrive."""
     out = {}
     for law in LAWS:
         for d in distances:
@@ -41,7 +41,7 @@ def grid(model: FrontWheeledCar, params: LawParams, distances: list[float], limi
     return out
 
 
-def _row(name: str, drives: list[Drive], common: list[Drive]) -> str:
+def _row(name: str, drives: list[KinematicDrive], common: list[KinematicDrive]) -> str:
     ok = [r for r in drives if r.reached]
     share = 100.0 * len(ok) / len(drives)
     t = np.mean([r.time for r in ok]) if ok else math.nan

@@ -52,7 +52,7 @@ MUTANTS = (
     ),
     Mutant(
         "ignore-press",
-        "swarmphys/controller.py",
+        "swarmphys/control/straight.py",
         "press = w.pressed(rid)",
         "press = None",
         "the controller ignores presses (`test_drive` never reads `w.pressed`)",
@@ -80,7 +80,7 @@ MUTANTS = (
     ),
     Mutant(
         "margin",
-        "swarmphys/controller.py",
+        "swarmphys/control/drives.py",
         "margin: float = 0.97",
         "margin: float = 0.90",
         "controller margin 0.97 -> 0.90 (+16 % robots)",

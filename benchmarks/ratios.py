@@ -19,7 +19,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from swarmphys import load_scenario, run_coverage
-from swarmphys.scenario.spec import bundled_scenarios
+from swarmphys.scenario import bundled_scenarios
 
 FLOORS = Path(__file__).resolve().parent.parent / "tests" / "floors"
 REAL_MAPS = ("gdc-3ne", "aws-hospital", "ipa-apartment", "aws-bookstore")  # see scenarios/README.md

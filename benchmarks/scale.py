@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import pymunk
 
 from swarmphys.bodies.disc import DiscRobot
-from swarmphys.phases.coverage import run_coverage
+from swarmphys.phases.run import run_coverage
 from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
 from swarmphys.world.physics import World
 

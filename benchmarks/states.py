@@ -5,7 +5,8 @@ changes no behaviour leaves every file identical except the timing figures.
     .venv/bin/python benchmarks/states.py write DIR [--jobs 2] [--real-maps] [--only NAME ...]
     .venv/bin/python benchmarks/states.py compare DIR_A DIR_B
 
-`compare` checks every file of DIR_B against its namesake in DIR_A; it drops the keys that measure wall-clock time (they differ on every run) and prints one
+`compare` checks every file of DIR_B against its namesake in DIR_A; it drops the keys that
+measure wall-clock time (they differ on every run) and prints one
 line per file: identical, or the first keys that differ. Exit status 1 when any file differs.
 """
 

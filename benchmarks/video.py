@@ -42,7 +42,7 @@ from scale import FLOORS, Floor
 import swarmphys
 from swarmphys import load_scenario
 from swarmphys.analysis.metrics import coverage_fraction
-from swarmphys.phases.coverage import run_coverage
+from swarmphys.phases.run import run_coverage
 from swarmphys.render import Recorder, render_png
 from swarmphys.render.plan import fit_size, frame_plan
 from swarmphys.scenario.spec import Scenario

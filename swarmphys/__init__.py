@@ -9,9 +9,10 @@ pandas DataFrame out; imported on first use, it brings pandas and dask).
 from typing import TYPE_CHECKING, Any
 
 from swarmphys.api import render_png, run
-from swarmphys.phases.coverage import CoverageResult, run_coverage
+from swarmphys.phases.results import CoverageResult
+from swarmphys.phases.run import run_coverage
+from swarmphys.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from swarmphys.scenario.maps import import_map, load_map
-from swarmphys.scenario.spec import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from swarmphys.snapshot import Snapshot
 from swarmphys.state import state_dict, write_state
 

@@ -1,5 +1,5 @@
 import sys
 
-from swarmphys.cli.main import main
+from swarmphys.cli import main
 
 sys.exit(main())

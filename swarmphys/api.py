@@ -15,7 +15,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from swarmphys.phases.coverage import CoverageResult, run_coverage
+from swarmphys.phases.results import CoverageResult
+from swarmphys.phases.run import run_scenario
 from swarmphys.render.plan import (
     DEFAULT_DURATION,
     FramePlan,
@@ -24,7 +25,7 @@ from swarmphys.render.plan import (
     frame_plan,
     hold_frames,
 )
-from swarmphys.scenario.spec import Scenario, load_scenario
+from swarmphys.scenario import Scenario, load_scenario
 from swarmphys.snapshot import Snapshot
 from swarmphys.world.physics import DT
 
@@ -37,7 +38,7 @@ def count_steps(
     """Physics steps of each phase of a run, from a headless run (a run is a pure function of
     scenario and seed, and much cheaper without frames): coverage, then each drive of the
     dispatch phase (its frames count from 0 again; it lasts ``time_s`` of simulated time)."""
-    result = run_coverage(scn, incremental=incremental, progress=progress)
+    result = run_scenario(scn, incremental=incremental, progress=progress)
     drives = [round(e["time_s"] / DT) for e in (result.dispatch or {}).get("events", [])]
     return (int(result.metrics["physics_steps"]), *drives)
 
@@ -97,7 +98,7 @@ def run(
         os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
         frame_size = fit_size(scn, size)
     if video is None:
-        result = run_coverage(
+        result = run_scenario(
             scn, on_snapshot=on_snapshot, every=every, progress=progress, incremental=incremental
         )
     else:
@@ -111,7 +112,7 @@ def run(
                 if on_snapshot is not None:
                     on_snapshot(s)
 
-            result = run_coverage(
+            result = run_scenario(
                 scn, on_snapshot=sink, every=every, progress=progress, incremental=incremental
             )
             rec.finish(result.last or result.final, hold=hold_frames(fps))

@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from swarmphys.phases.coverage import CoverageResult
+from swarmphys.phases.results import CoverageResult
 
 __all__ = ["FORMAT", "state_dict", "write_atomic", "write_state"]
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 
-from swarmphys.world.events import distance_for
+from swarmphys.algorithms.intensity import distance_for
 
 __all__ = ["Detection", "EventReading", "choose_group", "detect"]
 

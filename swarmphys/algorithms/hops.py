@@ -1,4 +1,5 @@
-"""Hop labels after a node leaves the network: a local repair of the multi-source BFS (8.1.4).
+"""Hop labels: each node's hops from the nearest base station (the shortest path of 8.1.4),
+kept up to date locally as links come and go (a multi-source BFS repaired, not recomputed).
 
 When a robot is removed as redundant or fails, only the nodes whose every shortest path to a
 base station ran through it need new labels; recomputing the whole BFS would make each removal
@@ -8,10 +9,11 @@ cost grow with the swarm. This repairs the labels in time proportional to the no
 from __future__ import annotations
 
 import heapq
+import math
 from collections import deque
 from collections.abc import Iterable, Mapping, MutableMapping
 
-__all__ = ["repair_after_loss"]
+__all__ = ["label_from", "orphaned", "path_to", "repair_after_loss"]
 
 
 def repair_after_loss(
@@ -60,3 +62,39 @@ def repair_after_loss(
             if y in orphans and y not in hop:
                 heapq.heappush(heap, (d + 1, y))
     return {x for x in orphans if hop.get(x) != previous[x]}
+
+
+def label_from(adj: Mapping[int, Iterable[int]], hop: MutableMapping[int, int], seeds: Iterable[int]) -> None:
+    """New nodes or links at `seeds`: an unlabelled seed takes one more than its nearest
+    labelled neighbour, and labels that got shorter spread outwards, breadth first."""
+    seeds = list(seeds)
+    for s in seeds:
+        if s not in hop:
+            known = [hop[n] for n in adj[s] if n in hop]
+            if known:
+                hop[s] = min(known) + 1
+    queue = deque(s for s in seeds if s in hop)
+    while queue:
+        s = queue.popleft()
+        for n in adj[s]:
+            if hop.get(n, math.inf) > hop[s] + 1:
+                hop[n] = hop[s] + 1
+                queue.append(n)
+
+
+def orphaned(adj: Mapping[int, Iterable[int]], hop: Mapping[int, int], a: int, c: int) -> bool:
+    """Did losing link a-c leave the farther end without a neighbour one hop nearer a base?"""
+    if a not in hop or c not in hop or abs(hop[a] - hop[c]) != 1:
+        return False
+    child = a if hop[a] > hop[c] else c
+    return not any(hop.get(n) == hop[child] - 1 for n in adj[child])
+
+
+def path_to(adj: Mapping[int, Iterable[int]], hop: Mapping[int, int], s: int) -> tuple[int, ...]:
+    """Shortest path (in hops) from the nearest base station to node s: each step to the
+    neighbour one hop nearer a base (ties: the smallest id)."""
+    path = [s]
+    while hop[path[-1]] > 0:
+        h = hop[path[-1]]
+        path.append(min(n for n in adj[path[-1]] if hop.get(n) == h - 1))
+    return tuple(reversed(path))

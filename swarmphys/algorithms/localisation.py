@@ -21,7 +21,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from swarmphys.algorithms.detection import EventReading
-from swarmphys.world.events import distance_for
+from swarmphys.algorithms.intensity import distance_for
 
 __all__ = ["Localisation", "Pose", "compose", "invert", "localise", "pose_by_carnot", "pose_by_distances"]
 

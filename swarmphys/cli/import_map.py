@@ -1,67 +1,25 @@
 """`swarmphys import-map MAP.yaml`: a ROS map_server map written as a scenario file.
 
-The map options (`--radius`, `--visibility`, `--base`, thresholds) are shared with
+The map options (`--radius`, `--visibility`, `--base`, thresholds; cli/options.py) are shared with
 `swarmphys run MAP.yaml`, which imports the map the same way and runs it directly.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
-from typing import Any
 
+from swarmphys.cli.options import add_map_options, map_options, writable
+from swarmphys.cli.subcommand import BadInput, Subcommand
 from swarmphys.scenario.maps import DEFAULT_RADIUS, DEFAULT_VISIBILITY, MapImport, import_map
-from swarmphys.scenario.spec import Point
+from swarmphys.scenario.write import scenario_toml
+from swarmphys.state import write_atomic
 
-__all__ = ["COMMAND", "add_arguments", "add_map_options", "handler", "map_options", "parse_point"]
-
-
-def parse_point(option: str, text: str | None) -> Point | None:
-    """`X,Y` as a point (None when the option was not given)."""
-    from swarmphys.cli.main import BadInput
-
-    if text is None:
-        return None
-    parts = text.split(",")
-    try:
-        x, y = (float(p) for p in parts)
-    except ValueError:
-        raise BadInput(
-            f"{option}: expected X,Y (two numbers, e.g. {option}=-12.5,3.0), got {text!r}"
-        ) from None
-    if not (math.isfinite(x) and math.isfinite(y)):
-        raise BadInput(f"{option}: expected finite numbers, got {text!r}")
-    return (x, y)
+__all__ = ["IMPORT_MAP"]
 
 
-def add_map_options(p: argparse.ArgumentParser) -> None:
-    """Options that only apply to map files (.yaml); `--radius` and `--visibility` come with the command."""
-    g = p.add_argument_group("map files (.yaml)")
-    g.add_argument(
-        "--base",
-        help="base station X,Y in the map frame (write --base=-1.5,2 for a negative X); "
-        "default: the free point farthest from any wall",
-    )
-    g.add_argument("--free-thresh", type=float, help="override the map's free_thresh")
-    g.add_argument("--occupied-thresh", type=float, help="override the map's occupied_thresh")
-    g.add_argument("--resolution", type=float, help="override the map's resolution (m per pixel)")
-
-
-def map_options(a: argparse.Namespace) -> dict[str, Any]:
-    """The import_map keywords the command line gave (radius and visibility with their defaults)."""
-    return {
-        "radius": DEFAULT_RADIUS if a.radius is None else a.radius,
-        "visibility": DEFAULT_VISIBILITY if a.visibility is None else a.visibility,
-        "base": parse_point("--base", a.base),
-        "free_thresh": a.free_thresh,
-        "occupied_thresh": a.occupied_thresh,
-        "resolution": a.resolution,
-    }
-
-
-def add_arguments(p: argparse.ArgumentParser) -> None:
+def _arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("map", help="a map_server YAML file (its image beside it, PGM or PNG)")
     p.add_argument("--radius", type=float, help=f"robot radius R in m (default {DEFAULT_RADIUS})")
     p.add_argument("--visibility", type=float, help=f"visibility r_v in m (default {DEFAULT_VISIBILITY})")
@@ -94,11 +52,7 @@ def _comment(src: str, a: argparse.Namespace, made: MapImport) -> str:
     )
 
 
-def handler(a: argparse.Namespace) -> int:
-    from swarmphys.cli.main import BadInput, writable
-    from swarmphys.scenario.write import scenario_toml
-    from swarmphys.state import write_atomic
-
+def _handler(a: argparse.Namespace) -> int:
     src = Path(a.map)
     if not src.is_file():
         raise BadInput(f"{src}: no such map file")
@@ -116,4 +70,6 @@ def handler(a: argparse.Namespace) -> int:
     return 0
 
 
-COMMAND = (add_arguments, handler)  # cli.SUBCOMMANDS: Subcommand("import-map", help, *COMMAND)
+IMPORT_MAP = Subcommand(
+    "import-map", "write a ROS map (YAML + image) as a scenario file", _arguments, _handler
+)

@@ -1,4 +1,4 @@
-"""`swarmphys sweep`: the command-line face of :func:`swarmphys.sweep` (a `Subcommand` of cli.py).
+"""`swarmphys sweep`: the command-line face of :func:`swarmphys.sweep`.
 
 Exit status: 0 every run of the grid has its row and none failed, 1 some runs are error rows,
 2 bad input (a bad range or value, an unknown parameter, an unusable --out), 130 interrupted
@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from swarmphys.cli.subcommand import BadInput, Subcommand
-from swarmphys.scenario.spec import DEFAULT_SCENARIO
+from swarmphys.scenario import DEFAULT_SCENARIO
 from swarmphys.sweeps.cluster import ClusterError
 from swarmphys.sweeps.grid import GridError, parse_set
 
@@ -53,7 +53,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _handler(a: argparse.Namespace) -> int:
-    from swarmphys.sweeps.runner import SweepError, sweep
+    from swarmphys.sweeps.runner import SweepError, sweep  # lazy: pandas and Dask load only here
 
     default = a.scenario is None
     try:

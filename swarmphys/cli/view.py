@@ -16,13 +16,16 @@ from typing import Any
 
 import numpy as np
 
-from swarmphys.scenario.spec import Scenario, ScenarioError, bundled_scenarios, load_scenario
+from swarmphys.cli.options import check_display, frame_size, writable
+from swarmphys.cli.subcommand import BadInput, Subcommand
+from swarmphys.render import render_png
+from swarmphys.render.plan import fit_size
+from swarmphys.render.viewer import Viewer
+from swarmphys.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from swarmphys.snapshot import EdgeKind, Snapshot
 from swarmphys.world.physics import DT
 
-__all__ = ["HELP", "StateError", "add_arguments", "handle", "load_state", "state_snapshot"]
-
-HELP = "show a state file (the network at the end of a run) in the live window, or as a PNG"
+__all__ = ["VIEW", "StateError", "load_state", "state_snapshot"]
 
 
 class StateError(ValueError):
@@ -112,19 +115,14 @@ def _floor(data: dict[str, Any], state: str, scenario: str | None) -> Scenario:
     return load_scenario(scenario or name, radius=robot["radius"], visibility=robot["visibility"])
 
 
-def add_arguments(p: argparse.ArgumentParser) -> None:
-    from swarmphys.cli.main import frame_size
-
+def _arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("state", help="a state file written by `swarmphys run --state`")
     p.add_argument("--scenario", help="the scenario file of the run (default: the bundled one it names)")
     p.add_argument("--size", type=frame_size, help="the box the window fits in, WxH")
     p.add_argument("--png", help="write the picture to this PNG instead of opening a window")
 
 
-def handle(a: argparse.Namespace) -> int:
-    from swarmphys.cli.main import BadInput, check_display, writable
-    from swarmphys.render.plan import fit_size
-
+def _handler(a: argparse.Namespace) -> int:
     try:
         data = load_state(a.state)
         scn = _floor(data, a.state, a.scenario)
@@ -132,14 +130,18 @@ def handle(a: argparse.Namespace) -> int:
         raise BadInput(str(e)) from None
     snap = state_snapshot(data)
     if a.png:
-        from swarmphys.render import render_png
-
         writable("--png", Path(a.png))
         render_png(scn, snap, a.png, size=fit_size(scn, a.size))
         return 0
     driver = check_display("view", "write a picture instead with --png FILE")
-    from swarmphys.render.viewer import Viewer
-
     with Viewer(scn, size=fit_size(scn, a.size), driver=driver, title=f"swarmphys: {a.state}") as viewer:
         viewer.hold(snap)
     return 0
+
+
+VIEW = Subcommand(
+    "view",
+    "show a state file (the network at the end of a run) in the live window, or as a PNG",
+    _arguments,
+    _handler,
+)

@@ -20,15 +20,33 @@ from collections.abc import Callable, Sequence
 
 from swarmphys.bodies.car import CarState, FrontWheeledCar
 from swarmphys.control.car_law import LawParams, Odometry, control
+from swarmphys.scenario.spec import DispatchParams
 
-__all__ = ["CarController"]
+__all__ = ["CarFollower", "Look", "car_model", "law_params"]
 
 Point = tuple[float, float]
 Look = Callable[[Sequence[Point]], float]  # smallest gap along points in the car's own frame
 
 
-class CarController:
-    """One car's controller: route following, the law, the look-ahead guard."""
+def car_model(radius: float, d: DispatchParams) -> FrontWheeledCar:
+    """The car (Table 7.1) a robot of this radius becomes in a scenario's dispatch."""
+    return FrontWheeledCar.for_robot(
+        radius,
+        wheelbase=d.wheelbase,
+        max_steer_deg=d.max_steer,
+        max_steer_rate_deg=d.max_steer_rate,
+        max_speed=d.max_speed,
+        max_reverse=d.max_reverse,
+    )
+
+
+def law_params(model: FrontWheeledCar, d: DispatchParams) -> LawParams:
+    """The constants of the control law for this car and the scenario's dispatch gains."""
+    return LawParams(model.wheelbase, model.max_speed, model.max_reverse, d.k_v, d.k_o, d.b, d.epsilon)
+
+
+class CarFollower:
+    """One car following its route: the law leg by leg, the look-ahead guard, the K-turn strokes."""
 
     def __init__(
         self,

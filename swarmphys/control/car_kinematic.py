@@ -14,13 +14,13 @@ import numpy as np
 from swarmphys.bodies.car import CarState, FrontWheeledCar
 from swarmphys.control.car_law import LawParams, Odometry, control
 
-__all__ = ["Drive", "drive_to"]
+__all__ = ["KinematicDrive", "drive_to"]
 
 Point = tuple[float, float]
 
 
 @dataclass(frozen=True)
-class Drive:
+class KinematicDrive:
     """One drive: the trajectory (k, 4) of x, y, theta, gamma and when it first came within tolerance."""
 
     path: np.ndarray
@@ -40,7 +40,7 @@ def drive_to(
     dt: float = 1.0 / 30.0,
     time_limit: float = 60.0,
     tolerance: float | None = None,
-) -> Drive:
+) -> KinematicDrive:
     """Drive from start toward target until within tolerance (default: the wheelbase L) or time out."""
     tol = model.wheelbase if tolerance is None else tolerance
     s = start
@@ -63,4 +63,4 @@ def drive_to(
         s = nxt
         rows.append((s.x, s.y, s.theta, s.gamma))
     reached = not math.isnan(reached_at)
-    return Drive(np.array(rows), reached, reached_at, length_at if reached else length, backward)
+    return KinematicDrive(np.array(rows), reached, reached_at, length_at if reached else length, backward)

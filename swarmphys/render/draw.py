@@ -11,12 +11,13 @@ pygame is imported lazily (see :mod:`swarmphys.render._pg`).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from swarmphys.render._pg import even, pygame_module
+from swarmphys.render.legend import draw_legend, draw_scale_bar, legend_entries
 from swarmphys.scenario.spec import Point, Scenario
 from swarmphys.snapshot import DispatchView, EdgeKind, Snapshot
 
@@ -88,9 +89,11 @@ class FrameRenderer:
         margin: int | None = None,
         view: tuple[float, float, float] | None = None,
         speedup: float | None = None,
+        legend: bool = True,
     ) -> None:
         pg = pygame_module()
         self.scn = scn
+        self.legend = legend  # the key of the colours and a scale bar on every frame
         self.speedup = speedup  # simulated seconds per second of video, shown as "x40" in the caption
         w, h = even(size[0], 16), even(size[1], 16)
         self.size: tuple[int, int] = (w, h)
@@ -98,6 +101,7 @@ class FrameRenderer:
         # Caption strip and fonts.
         font_px = max(12, round(min(h / 30, w / 40)))
         self._font = pg.font.Font(None, font_px)
+        self._small_font = pg.font.Font(None, max(11, round(0.75 * font_px)))
         self.caption_height = self._font.get_linesize() + 8
 
         # World -> screen transform fitting the bounding box.
@@ -234,8 +238,12 @@ class FrameRenderer:
         if snap.dispatch is not None:
             self._draw_group(surf, snap, spos, body_r)
 
-        # 5. caption strip.
+        # 5. caption strip, then the key of the colours and a scale bar in metres.
         self._draw_caption(surf, snap, int(alive_idx.size), n)
+        if self.legend:
+            rows = legend_entries(snap.dispatch is not None, bool(snap.unreached))
+            draw_legend(surf, self._small_font, COLORS, EDGE_COLORS, self.caption_height, rows)
+            draw_scale_bar(surf, self._small_font, self.length_to_pixels(1.0))
         return surf
 
     def _hatch(self) -> Any:
@@ -434,8 +442,3 @@ class FrameRenderer:
             self.caption_text(snap, n_alive, n), True, COLORS["caption_text"], COLORS["caption_bg"]
         )
         surf.blit(text, (6, (ch - text.get_height()) // 2 + 1), area=pg.Rect(0, 0, w - 12, ch))
-
-    def render_many(self, snapshots: Iterable[Snapshot]) -> Iterable[Any]:
-        """Lazily render a sequence of snapshots."""
-        for s in snapshots:
-            yield self.render(s)

@@ -101,10 +101,13 @@ class Grid:
 
 
 def _scalar(hint: Any) -> type | None:
-    """float, int, str or bool for a field of that type, or of that type or None (a key whose
-    default is computed, like dispatch.wheelbase); None for anything else (points, lists)."""
+    """float, int, str or bool for a field of that type (a mode of text values counts as str), or
+    of that type or None (a key whose default is computed, like dispatch.wheelbase); None for
+    anything else (points, lists)."""
     args = [a for a in typing.get_args(hint) if a is not type(None)]
     kind = args[0] if len(args) == 1 and type(None) in typing.get_args(hint) else hint
+    if typing.get_origin(kind) is typing.Literal and all(isinstance(a, str) for a in typing.get_args(kind)):
+        return str  # a mode (coverage.rules, dispatch.law): its values are checked by the scenario
     return kind if kind in (float, int, str, bool) else None
 
 

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
-from swarmphys.scenario.spec import DEFAULT_SCENARIO, Scenario, load_scenario
+from swarmphys.scenario import DEFAULT_SCENARIO, Scenario, load_scenario
 from swarmphys.state import write_atomic
 from swarmphys.sweeps.cluster import connect, total_threads
 from swarmphys.sweeps.grid import Cell, Grid, build_grid

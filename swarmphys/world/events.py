@@ -11,24 +11,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from swarmphys.algorithms.intensity import distance_for, peak
+
 __all__ = ["Event", "distance_for", "peak", "support_radius"]
 
 Point = tuple[float, float]
-
-
-def peak(lam: float) -> float:
-    """The maximum of eq. 7.6, at the centre: sqrt(det A_E) / 2 pi = lambda / 2 pi."""
-    return lam / (2.0 * math.pi)
-
-
-def distance_for(lam: float, intensity: float) -> float:
-    """The inverse of eq. 7.6: the distance r at which f_E(r) = intensity (0 < intensity <= peak).
-
-    r = sqrt(-2 / lambda * ln(2 pi f / lambda)); an intensity above the peak (noise) reads as 0.
-    """
-    if intensity <= 0.0:
-        raise ValueError(f"the intensity must be positive to give a distance, got {intensity!r}")
-    return math.sqrt(max(0.0, -2.0 / lam * math.log(intensity / peak(lam))))
 
 
 def support_radius(lam: float, threshold: float) -> float:

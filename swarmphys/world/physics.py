@@ -231,12 +231,12 @@ class World:
     def angle(self, rid: int) -> float:
         return self._bodies[rid].angle
 
+    def body(self, rid: int) -> pymunk.Body:
+        """The pymunk body of robot rid (its body type says whether it is driven or parked)."""
+        return self._bodies[rid]
+
     def robot_ids(self) -> list[int]:
         return list(self._bodies)
-
-    @property
-    def wall_count(self) -> int:
-        return len(self._wall_shapes)
 
     # -- stepping and touch ---------------------------------------------------------------
     def step(self) -> None:

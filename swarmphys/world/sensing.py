@@ -11,16 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarmphys.algorithms.angles import wrap_angle
 from swarmphys.algorithms.detection import EventReading
 from swarmphys.world.events import Event
 from swarmphys.world.physics import World
 
 __all__ = ["Camera", "EventSensor", "Perception", "wrap_angle"]
-
-
-def wrap_angle(a: float) -> float:
-    """Wrap an angle to [-pi, pi) (7.2.1)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)

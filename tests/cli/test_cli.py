@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
-from swarmphys.cli.main import main
+from swarmphys.cli import main
 
 
 def test_run_default_complete_writes_state(tmp_path: Path, capsys) -> None:
@@ -162,6 +162,31 @@ def test_bad_cli_options_are_one_line_and_exit_2(capsys, argv, needle) -> None:
     assert needle in err and len(err.strip().splitlines()) == 1 and "usage:" not in err
 
 
+def test_version_is_printed_and_exits_0(capsys) -> None:
+    """Mistake caught: a `--version` that is missing or reports another version than the package's."""
+    import swarmphys
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"swarmphys {swarmphys.__version__}"
+
+
+@pytest.mark.parametrize(
+    "typo, meant", [("--visibilty", "--visibility"), ("--radus", "--radius"), ("--max-robts", "--max-robots")]
+)
+def test_a_typo_in_an_option_gets_a_suggestion(capsys, typo, meant) -> None:
+    """Mistake caught: an unknown option refused without naming the option it is close to."""
+    assert main(["run", typo, "3"]) == 2
+    err = capsys.readouterr().err
+    assert f"did you mean {meant}" in err and len(err.strip().splitlines()) == 1
+
+
+def test_errors_have_one_prefix(capsys) -> None:
+    """Mistake caught: "swarmphys: error: swarmphys run: ..." (the command named twice)."""
+    assert main(["run", "--radius", "x"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("swarmphys run: error: argument --radius") and err.count("swarmphys") == 2
+
+
 def test_help_returns_0(capsys) -> None:
     assert main(["run", "--help"]) == 0
     assert "--visibility" in capsys.readouterr().out
@@ -178,7 +203,6 @@ def test_bad_option_in_a_process_is_one_line_and_exit_2(tmp_path: Path) -> None:
     )
     assert proc.returncode == 2
     assert proc.stderr.splitlines() == [
-        "swarmphys: error: swarmphys run: argument --radius: invalid float value: 'x'"
-        " (see `swarmphys run --help`)"
+        "swarmphys run: error: argument --radius: invalid float value: 'x' (see `swarmphys run --help`)"
     ]
     assert proc.stdout == "" and list(tmp_path.iterdir()) == []

@@ -23,7 +23,8 @@ import pytest
 from PIL import Image
 
 from swarmphys import load_scenario, run_coverage
-from swarmphys.cli.main import VIEW_DRIVER_ENV, main
+from swarmphys.cli import main
+from swarmphys.cli.options import VIEW_DRIVER_ENV
 from swarmphys.render.draw import COLORS, FrameRenderer
 from swarmphys.render.viewer import Viewer, open_display
 from swarmphys.state import write_state

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from swarmphys.cli.main import VIEW_DRIVER_ENV
+from swarmphys.cli.options import VIEW_DRIVER_ENV
 from swarmphys.render.draw import COLORS, EDGE_COLORS
 from swarmphys.snapshot import EdgeKind
 

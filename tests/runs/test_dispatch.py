@@ -16,7 +16,7 @@ from shapely.geometry import LineString, Point
 
 from swarmphys import load_scenario, run_coverage
 from swarmphys.analysis.metrics import free_space
-from swarmphys.cli.main import main
+from swarmphys.cli.app import main
 from swarmphys.scenario.spec import EventSpec
 from swarmphys.state import state_dict
 

@@ -12,70 +12,76 @@ from swarmphys import load_scenario, run_coverage
 from swarmphys.analysis.metrics import coverage_fraction
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.drives import Controller
-from swarmphys.phases.coverage import Simulation
+from swarmphys.phases.coverage import CoveragePhase
 from swarmphys.state import state_dict
 from swarmphys.world.physics import World
 
 
-def _interior(sim: Simulation) -> int:
+def _interior(sim: CoveragePhase) -> int:
     """A slot (not a base) whose robot is farthest from every wall of the 25 x 20 room."""
 
     def clearance(s: int) -> float:
-        x, y = sim.slot_pos[s]
+        x, y = sim.episode.slot_pos[s]
         return min(x, 25 - x, y, 20 - y)
 
-    return max((s for s in sim.robot_at if s not in sim.bases), key=clearance)
+    return max((s for s in sim.episode.robot_at if s not in sim.episode.bases), key=clearance)
 
 
 def test_a_failed_robots_hole_is_refilled_and_its_body_stays() -> None:
-    sim = Simulation(load_scenario("rect-25x20", p_rim=0.0))
+    sim = CoveragePhase(load_scenario("rect-25x20", p_rim=0.0))
     assert sim.run() == (True, "")
     slot = _interior(sim)
     neighbours = sorted(sim.planner.b[slot])
-    deployed = sim.deployed
-    rid = sim.fail(slot)
-    where = sim.world.position(rid)
+    deployed = sim.episode.deployed
+    rid = sim.failures.fail(slot)
+    where = sim.episode.world.position(rid)
     # its neighbours noticed: the link is gone and they see open sides facing the hole
     assert all(slot not in sim.planner.b[n] for n in neighbours)
     assert sim.planner.open_items() > 0
     assert sim.run() == (True, "")
-    assert sim.deployed > deployed  # robots were deployed into the hole
-    new = [r for r in sim.placed_robots() if r > max(sim.dead) or r not in (sim.robot_at.values())]
+    assert sim.episode.deployed > deployed  # robots were deployed into the hole
+    new = [
+        r
+        for r in sim.episode.placed_robots()
+        if r > max(sim.episode.dead) or r not in (sim.episode.robot_at.values())
+    ]
     assert new
-    nearest = min(math.dist(sim.world.position(r), where) for r in sim.robot_at.values())
+    nearest = min(math.dist(sim.episode.world.position(r), where) for r in sim.episode.robot_at.values())
     assert nearest < 0.5 * sim.scn.robot.visibility  # a live robot stands by the dead one
-    assert rid in sim.world.robot_ids() and sim.world.position(rid) == where  # the body is still there
-    assert not sim.world.is_driven(rid)  # parked STATIC
-    snap = sim.snapshot()
+    assert (
+        rid in sim.episode.world.robot_ids() and sim.episode.world.position(rid) == where
+    )  # the body is still there
+    assert not sim.episode.world.is_driven(rid)  # parked STATIC
+    snap = sim.episode.snapshot()
     assert not snap.alive[list(snap.ids).index(rid)]
 
 
 def test_a_failure_far_from_the_frontier_waits_for_the_whole_graph_check() -> None:
     scn = load_scenario("hall-100x60", p_rim=0.0, full_check_every=10_000)
-    sim = Simulation(scn)
+    sim = CoveragePhase(scn)
     sim.run(max_cycles=150)
     planner = sim.planner
     deep = min(
-        (s for s in sim.robot_at if s not in sim.bases and len(planner.b[s]) >= 6),
+        (s for s in sim.episode.robot_at if s not in sim.episode.bases and len(planner.b[s]) >= 6),
         key=lambda s: planner.hop[s],
     )
     assert planner.hop[deep] <= planner.f_distance() - 3
     queued = planner.open_items()
-    sim.fail(deep)
+    sim.failures.fail(deep)
     assert planner.open_items() == queued  # the frontier-only computation did not look there
     assert planner.full_check() > 0  # the whole-graph check finds the hole
 
 
 def test_without_the_forgetting_factor_the_hole_is_seen_at_once() -> None:
     scn = load_scenario("hall-100x60", p_rim=0.0, full_check_every=10_000, frontier_only=False)
-    sim = Simulation(scn)
+    sim = CoveragePhase(scn)
     sim.run(max_cycles=150)
     deep = min(
-        (s for s in sim.robot_at if s not in sim.bases and len(sim.planner.b[s]) >= 6),
+        (s for s in sim.episode.robot_at if s not in sim.episode.bases and len(sim.planner.b[s]) >= 6),
         key=lambda s: sim.planner.hop[s],
     )
     queued = sim.planner.open_items()
-    sim.fail(deep)
+    sim.failures.fail(deep)
     assert sim.planner.open_items() > queued
 
 

@@ -124,14 +124,14 @@ def test_two_base_stations_take_second_chances_in_the_same_step_and_only_at_the_
     grow by second chances in the same steps, and a step never mixes them with first drives."""
     from dataclasses import replace
 
-    from swarmphys.phases.coverage import Simulation
+    from swarmphys.phases.coverage import CoveragePhase
 
     one = floors.corridor(1.0, 40.0, R, RV)
     scn = replace(one, base_stations=(one.base_stations[0], (39.5, 0.5)))
-    sim = Simulation(scn)
+    sim = CoveragePhase(scn)
     kinds: list[set[bool]] = []
     paired = []  # steps in which both base stations drove a second chance
-    round_ = sim.round
+    round_ = sim.deployment.round
 
     def step(exps):
         kinds.append({bool(e.follow) for e in exps})
@@ -139,11 +139,11 @@ def test_two_base_stations_take_second_chances_in_the_same_step_and_only_at_the_
             paired.append({e.path[0] for e in exps})
         return round_(exps)
 
-    sim.round = step
+    sim.deployment.round = step
     assert sim.run() == (True, "")
     assert all(len(k) == 1 for k in kinds)  # all first drives or all second chances
     assert paired and all(len(roots) == 2 for roots in paired)  # one per base station
-    positions = [sim.world.position(r) for r in sim.robot_at.values()]
+    positions = [sim.episode.world.position(r) for r in sim.episode.robot_at.values()]
     xs = sorted(x for x, _ in positions)
     assert max(b - a for a, b in itertools.pairwise(xs)) < RV  # no gap in the file
     assert xs[0] < 1.0 and xs[-1] > 39.0
@@ -154,11 +154,11 @@ def test_a_follower_cut_off_by_a_push_that_fell_short_drives_back_into_sight() -
     """The first second chance in a corridor 0.6 wide ends where only the slot it left sees it.
     If the push that refills that slot falls short (here its movers do not move at all), the new
     robot would be cut off: it drives back along its way until it sees the network again."""
-    from swarmphys.phases.coverage import Simulation
+    from swarmphys.phases.coverage import CoveragePhase
 
-    sim = Simulation(floors.corridor(0.6, 40.0, R, RV))
+    sim = CoveragePhase(floors.corridor(0.6, 40.0, R, RV))
     ctl = sim.controller
-    try_, push = sim._try, sim._push_paths
+    try_, push = sim.deployment.try_drive, sim.deployment.push_paths
     placed = []
 
     def try_drive(exp):
@@ -179,15 +179,15 @@ def test_a_follower_cut_off_by_a_push_that_fell_short_drives_back_into_sight() -
         finally:
             ctl.move_all, ctl.drive_round = move_all, drive_round
 
-    sim._try, sim._push_paths = try_drive, stuck_push
+    sim.deployment.try_drive, sim.deployment.push_paths = try_drive, stuck_push
     while len(placed) < 2 and (exps := sim.planner.next_round()):
-        sim.round(exps)
+        sim.deployment.round(exps)
     assert len(placed) == 2, "no second chance was placed"
     p = placed[0]
     assert p.outcome.seen == (p.exp.path[-1],)  # only the slot it left saw it
-    me = sim.world.position(p.driver)
-    others = [sim.world.position(r) for s, r in sim.robot_at.items() if r != p.driver]
-    assert any(math.dist(me, q) < RV and sim.world.line_of_sight(me, q) for q in others)
+    me = sim.episode.world.position(p.driver)
+    others = [sim.episode.world.position(r) for s, r in sim.episode.robot_at.items() if r != p.driver]
+    assert any(math.dist(me, q) < RV and sim.episode.world.line_of_sight(me, q) for q in others)
     assert p.slot in sim.planner.hop  # back in the network
 
 
@@ -198,22 +198,24 @@ def test_in_an_open_room_the_screen_skips_second_chances_and_changes_nothing_els
     import numpy as np
 
     from swarmphys import load_scenario
-    from swarmphys.phases.coverage import Simulation
+    from swarmphys.phases.coverage import CoveragePhase
 
     runs = {}
     for screen in (True, False):
-        sim = Simulation(load_scenario("rect-25x20", screen_second_chances=screen))
+        sim = CoveragePhase(load_scenario("rect-25x20", screen_second_chances=screen))
         followed = []
-        try_ = sim._try
+        try_ = sim.deployment.try_drive
 
         def drive(exp, try_=try_, followed=followed):
             if exp.follow:
                 followed.append(exp.item)
             return try_(exp)
 
-        sim._try = drive
+        sim.deployment.try_drive = drive
         assert sim.run() == (True, "")
-        where = sorted(tuple(np.round(sim.world.position(r), 6)) for r in sim.robot_at.values())
+        where = sorted(
+            tuple(np.round(sim.episode.world.position(r), 6)) for r in sim.episode.robot_at.values()
+        )
         runs[screen] = (followed, sim.planner.screened, sim.planner.cycle, where)
     (on, screened, cycles_on, where_on), (off, none, cycles_off, where_off) = runs[True], runs[False]
     assert none == 0 and screened >= 3
@@ -234,13 +236,13 @@ def test_a_base_station_without_second_chances_of_its_own_shares_the_others(prot
     import networkx as nx
 
     from swarmphys import load_scenario
-    from swarmphys.phases.coverage import Simulation
+    from swarmphys.phases.coverage import CoveragePhase
     from swarmphys.scenario.spec import validate
 
     scn = load_scenario("s3", source_protocol=protocol)
-    sim = Simulation(validate(replace(scn, base_stations=((1.0, 2.0), (1.0, 10.0)))))
+    sim = CoveragePhase(validate(replace(scn, base_stations=((1.0, 2.0), (1.0, 10.0)))))
     shared = 0
-    round_ = sim.round
+    round_ = sim.deployment.round
 
     def step(exps):
         nonlocal shared
@@ -255,6 +257,6 @@ def test_a_base_station_without_second_chances_of_its_own_shares_the_others(prot
             assert all(a.isdisjoint(b) for a, b in itertools.combinations(zones, 2))
         return round_(exps)
 
-    sim.round = step
+    sim.deployment.round = step
     assert sim.run() == (True, "")
     assert (shared > 0) == (protocol == "share")

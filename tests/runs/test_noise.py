@@ -10,7 +10,7 @@ import pytest
 from swarmphys import load_scenario, run_coverage
 from swarmphys.algorithms.rips import side_of, uncovered_sides
 from swarmphys.bodies.disc import DiscRobot
-from swarmphys.phases.coverage import Simulation, angle_tolerance
+from swarmphys.phases.coverage import CoveragePhase, angle_tolerance
 from swarmphys.world.physics import World
 from swarmphys.world.sensing import Camera
 
@@ -80,7 +80,7 @@ def test_noisy_runs_complete_connected_and_covered(rules: str) -> None:
 
 def test_placement_noise_makes_the_controller_miss_by_r_p() -> None:
     r_p = 0.3
-    sim = Simulation(load_scenario("hall-100x60", placement_noise=r_p, rules="thesis"))
+    sim = CoveragePhase(load_scenario("hall-100x60", placement_noise=r_p, rules="thesis"))
     misses = []
     orig_goal, orig_drive = sim.controller.goal, sim.controller.test_drive
     last: list[tuple[float, float]] = []

@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 
 from swarmphys import load_scenario, run_coverage
 from swarmphys.analysis.metrics import all_inside, free_space, min_pair_gap, wall_distances
-from swarmphys.phases.coverage import CoverageResult, Simulation, _result
+from swarmphys.phases.coverage import CoveragePhase, assess
+from swarmphys.phases.results import CoverageResult
 from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
 from swarmphys.state import state_dict, write_state
 
@@ -254,23 +255,23 @@ def _components(ids, linked) -> list[set[int]]:
 def _covered_then_cut(scn: Scenario, cut) -> tuple[dict, dict, list[set[int]], set[int]]:
     """Cover `scn`, then remove every robot whose position satisfies `cut`; the metrics before
     and after, the components after (by hand) and the base robots."""
-    sim = Simulation(scn)
+    sim = CoveragePhase(scn)
     for _ in range(2000):  # a bound, so a planner that never runs dry fails instead of hanging
         if (exp := sim.planner.next_expansion()) is None:
             break
-        sim.cycle(exp)
+        sim.deployment.cycle(exp)
     else:
         pytest.fail("coverage still running after 2000 cycles")
-    before = _result(sim, True, "", 0.0).metrics
-    for slot, rid in list(sim.robot_at.items()):
-        if rid not in sim.base_robots and cut(*sim.world.position(rid)):
-            sim.world.remove_robot(rid)
-            del sim.robot_at[slot], sim.slot_of[rid]
-    after = _result(sim, True, "", 0.0).metrics
-    at = {rid: sim.world.position(rid) for rid in sim.robot_at.values()}
+    before = assess(sim, True, "", 0.0).metrics
+    for slot, rid in list(sim.episode.robot_at.items()):
+        if rid not in sim.episode.base_robots and cut(*sim.episode.world.position(rid)):
+            sim.episode.world.remove_robot(rid)
+            del sim.episode.robot_at[slot], sim.episode.slot_of[rid]
+    after = assess(sim, True, "", 0.0).metrics
+    at = {rid: sim.episode.world.position(rid) for rid in sim.episode.robot_at.values()}
     # no inner walls on these floors: robots closer than r_v see each other
     parts = _components(at, lambda a, b: math.dist(at[a], at[b]) < scn.robot.visibility)
-    return before, after, parts, sim.base_robots
+    return before, after, parts, sim.episode.base_robots
 
 
 def _room(w: float, h: float, bases) -> Scenario:

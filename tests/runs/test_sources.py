@@ -15,7 +15,7 @@ from swarmphys import load_scenario, run_coverage
 from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem
 from swarmphys.algorithms.placement import RayDrive
 from swarmphys.analysis.footprints import Footprints
-from swarmphys.phases.coverage import Simulation, _result
+from swarmphys.phases.coverage import CoveragePhase, assess
 from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
 
 
@@ -39,31 +39,31 @@ def _floor(*bases: tuple[float, float]):
 
 
 def test_two_sources_push_in_the_same_physics_steps_and_merge() -> None:
-    sim = Simulation(_floor((12.5, 15.0), (37.5, 15.0)))
+    sim = CoveragePhase(_floor((12.5, 15.0), (37.5, 15.0)))
     source: dict[int, int] = {}
-    spawn = sim._spawn
+    spawn = sim.episode.spawn
 
     def tagged(p, base=False):
         rid = spawn(p, base)
         source[rid] = sim.scn.base_stations.index(p)
         return rid
 
-    sim._spawn = tagged
+    sim.episode.spawn = tagged
     both_moving = []
 
     def hook() -> None:
-        moving = {source[r] for r in sim.moving if r in source and sim.world.is_driven(r)}
+        moving = {source[r] for r in sim.episode.moving if r in source and sim.episode.world.is_driven(r)}
         if moving == {0, 1}:
-            both_moving.append(sim.world.steps)
+            both_moving.append(sim.episode.world.steps)
 
     sim.controller.hook = hook
     assert sim.run() == (True, "")
     assert len(both_moving) > 100  # robots from both bases moved in the same physics steps
     g = nx.Graph()
-    g.add_nodes_from(sim.robot_at)
+    g.add_nodes_from(sim.episode.robot_at)
     g.add_edges_from((s, n) for s, ns in sim.planner.b.items() for n in ns)
     assert nx.is_connected(g)  # the two networks merged into one
-    assert {sim.planner.root(s) for s in sim.robot_at} == set(sim.bases)
+    assert {sim.planner.root(s) for s in sim.episode.robot_at} == set(sim.episode.bases)
 
 
 def test_two_sources_on_a_symmetric_floor_need_about_half_the_steps() -> None:
@@ -95,13 +95,13 @@ def _hall(protocol: str, rules: str = "swarmphys") -> Scenario:
     )
 
 
-def _tagged(sim: Simulation) -> tuple[list[list[Expansion]], list[int]]:
+def _tagged(sim: CoveragePhase) -> tuple[list[list[Expansion]], list[int]]:
     """Record the expansions of every step and the physics steps in which robots from both
     base stations were driven at once (robots tagged by the base station that emitted them)."""
     steps: list[list[Expansion]] = []
     both: list[int] = []
     source: dict[int, int] = {}
-    spawn, round_ = sim._spawn, sim.round
+    spawn, round_ = sim.episode.spawn, sim.deployment.round
 
     def tagged(p, base=False):
         rid = spawn(p, base)
@@ -113,10 +113,10 @@ def _tagged(sim: Simulation) -> tuple[list[list[Expansion]], list[int]]:
         return round_(exps)
 
     def hook() -> None:
-        if {source.get(r) for r in sim.moving if sim.world.is_driven(r)} >= {0, 1}:
-            both.append(sim.world.steps)
+        if {source.get(r) for r in sim.episode.moving if sim.episode.world.is_driven(r)} >= {0, 1}:
+            both.append(sim.episode.world.steps)
 
-    sim._spawn, sim.round, sim.controller.hook = tagged, step, hook
+    sim.episode.spawn, sim.deployment.round, sim.controller.hook = tagged, step, hook
     return steps, both
 
 
@@ -124,12 +124,12 @@ def _tagged(sim: Simulation) -> tuple[list[list[Expansion]], list[int]]:
 def test_the_idle_base_deploys_in_the_same_physics_steps_and_the_run_is_shorter(rules: str) -> None:
     runs = {}
     for protocol in ("closest", "share"):
-        sim = Simulation(_hall(protocol, rules))
+        sim = CoveragePhase(_hall(protocol, rules))
         steps, both = _tagged(sim)
         assert sim.run() == (True, "")
-        m = _result(sim, True, "", 0.0).metrics
+        m = assess(sim, True, "", 0.0).metrics
         assert m["coverage_fraction"] >= 0.99
-        base2 = max(sim.bases)  # (1, 5): the second base station, slot 2
+        base2 = max(sim.episode.bases)  # (1, 5): the second base station, slot 2
         from_2 = [e.path for exps in steps for e in exps if e.path[0] == base2]
         # steps of first drives: second chances (swarmphys, once nothing else is open) come after
         first = [exps for exps in steps if any(not e.follow for e in exps)]
@@ -142,12 +142,12 @@ def test_the_idle_base_deploys_in_the_same_physics_steps_and_the_run_is_shorter(
     assert share[0] <= 0.8 * closest[0]  # swarmphys rules: 25 steps against 41
 
 
-def _pushed(sim: Simulation) -> tuple[list[list[Expansion]], list[list[tuple[int, ...]]]]:
+def _pushed(sim: CoveragePhase) -> tuple[list[list[Expansion]], list[list[tuple[int, ...]]]]:
     """Record, per step, the expansions chosen and the paths pushed, with the links each push
     had when it began."""
     chosen: list[list[Expansion]] = []
     pushed: list[list[tuple[int, ...]]] = []
-    round_, push = sim.round, sim._push_paths
+    round_, push = sim.deployment.round, sim.deployment.push_paths
 
     def step(exps):
         chosen.append(list(exps))
@@ -158,13 +158,13 @@ def _pushed(sim: Simulation) -> tuple[list[list[Expansion]], list[list[tuple[int
         b = sim.planner.b
         for p in ps:  # every hop of a pushed path is a link of the network (before the push)
             assert all(y in b[x] for x, y in itertools.pairwise(p))
-            assert p[0] in sim.bases and not set(p[1:]) & sim.bases.keys()
+            assert p[0] in sim.episode.bases and not set(p[1:]) & sim.episode.bases.keys()
         for p, q in itertools.combinations(ps, 2):  # apart: no slot on both, none next to the other
             assert not {n for s in p[1:] for n in (s, *b[s])} & set(q[1:])
         pushed[-1].extend(ps)
         return push(ps)
 
-    sim.round, sim._push_paths = step, paths
+    sim.deployment.round, sim.deployment.push_paths = step, paths
     return chosen, pushed
 
 
@@ -180,7 +180,7 @@ def test_no_slot_is_on_two_paths_of_a_step_over_a_whole_run(floor: str, rules: s
         scn = _floor((12.5, 15.0), (37.5, 15.0)).with_overrides(rules=rules, source_protocol="share")
     else:
         scn = load_scenario("s3", rules=rules, source_protocol="share")
-    sim = Simulation(scn, footprints=True)
+    sim = CoveragePhase(scn, footprints=True)
     chosen, pushed = _pushed(sim)
     assert sim.run() == (True, "")
     for exps, paths in zip(chosen, pushed, strict=True):
@@ -191,7 +191,7 @@ def test_no_slot_is_on_two_paths_of_a_step_over_a_whole_run(floor: str, rules: s
         for a, b in itertools.combinations(paths, 2):
             assert set(a).isdisjoint(b)  # no slot on two paths pushed in one step
         assert len(paths) <= len(exps)
-    m = _result(sim, True, "", 0.0).metrics
+    m = assess(sim, True, "", 0.0).metrics
     assert m["shared_steps"] == sum(len(e) >= 2 for e in chosen) >= 10
     assert m["push_contacts"] == 0  # robots of two pushes never came within 2R of each other
     if floor == "wide":
@@ -223,8 +223,8 @@ def test_protocol_defaults_follow_the_rules_and_bad_ones_are_refused() -> None:
     assert CoveragePlanner("thesis", protocol="share").protocol == "share"
     with pytest.raises(ValueError, match="protocol"):
         CoveragePlanner(protocol="nearest")
-    assert Simulation(load_scenario("s3", rules="thesis")).planner.protocol == "closest"
-    assert Simulation(load_scenario("s3", source_protocol="closest")).planner.protocol == "closest"
+    assert CoveragePhase(load_scenario("s3", rules="thesis")).planner.protocol == "closest"
+    assert CoveragePhase(load_scenario("s3", source_protocol="closest")).planner.protocol == "closest"
 
 
 def test_a_base_that_owns_nothing_takes_the_nearest_item_no_drive_of_the_step_involves() -> None:

@@ -18,7 +18,7 @@ import pytest
 from PIL import Image
 
 import swarmphys
-from swarmphys.cli.main import main
+from swarmphys.cli.app import main
 from swarmphys.sweeps.table import read_results
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")

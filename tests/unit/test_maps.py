@@ -20,9 +20,9 @@ from shapely.geometry import Point, Polygon, box
 
 from swarmphys import import_map, load_map, load_scenario
 from swarmphys.analysis.metrics import free_space
-from swarmphys.cli.main import main
+from swarmphys.cli.app import main
+from swarmphys.scenario import ScenarioError, bundled_scenarios
 from swarmphys.scenario.maps import read_map
-from swarmphys.scenario.spec import ScenarioError, bundled_scenarios
 from swarmphys.scenario.write import scenario_toml
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")

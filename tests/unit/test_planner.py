@@ -21,7 +21,7 @@ from swarmphys.algorithms.placement import (
 from swarmphys.algorithms.rips import fence_sides, uncovered_sides
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.drives import Controller
-from swarmphys.phases.coverage import Simulation
+from swarmphys.phases.coverage import CoveragePhase
 from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario
 from swarmphys.world.physics import World
 
@@ -196,44 +196,44 @@ def room(a: float, b: float, rules: str = "swarmphys", radius: float = 0.15, r_v
 def test_push_moves_every_robot_on_the_path_one_slot(rules):
     scn = room(10.0, 6.0, rules)
     radius = scn.robot.radius
-    sim = Simulation(scn)
+    sim = CoveragePhase(scn)
     checked = 0
     for _ in range(200):
         exp = sim.planner.next_expansion()
         if exp is None:
             break
         path = exp.path
-        before = dict(sim.robot_at)
-        pos_before = dict(sim.slot_pos)
-        accepted = sim.cycle(exp)
+        before = dict(sim.episode.robot_at)
+        pos_before = dict(sim.episode.slot_pos)
+        accepted = sim.deployment.cycle(exp)
         if not accepted:
-            assert sim.robot_at == before  # a rejected drive changes no slot
+            assert sim.episode.robot_at == before  # a rejected drive changes no slot
             continue
-        new = set(sim.robot_at) - set(before)
+        new = set(sim.episode.robot_at) - set(before)
         assert len(new) == 1
         (new_slot,) = new
-        if path[-1] in sim.bases:  # a fresh robot drove out of the base station
-            assert sim.robot_at[path[-1]] == before[path[-1]]
-            assert sim.robot_at[new_slot] not in before.values()
+        if path[-1] in sim.episode.bases:  # a fresh robot drove out of the base station
+            assert sim.episode.robot_at[path[-1]] == before[path[-1]]
+            assert sim.episode.robot_at[new_slot] not in before.values()
         else:
-            assert sim.robot_at[new_slot] == before[path[-1]]  # the driver took the new slot
+            assert sim.episode.robot_at[new_slot] == before[path[-1]]  # the driver took the new slot
         if len(path) < 3:
             continue
         checked += 1
         base = path[0]
-        assert base in sim.bases
-        assert sim.robot_at[base] == before[base]  # the base robot stays
-        assert sim.robot_at[path[1]] not in before.values()  # a new robot left the base
-        assert sim.robot_at[path[1]] not in sim.base_robots
+        assert base in sim.episode.bases
+        assert sim.episode.robot_at[base] == before[base]  # the base robot stays
+        assert sim.episode.robot_at[path[1]] not in before.values()  # a new robot left the base
+        assert sim.episode.robot_at[path[1]] not in sim.episode.base_robots
         for k in range(2, len(path)):
-            assert sim.robot_at[path[k]] == before[path[k - 1]]
+            assert sim.episode.robot_at[path[k]] == before[path[k - 1]]
         for k in range(1, len(path)):
-            rid = sim.robot_at[path[k]]
-            assert sim.slot_of[rid] == path[k]
-            assert math.dist(sim.world.position(rid), pos_before[path[k]]) <= 0.05 * radius
+            rid = sim.episode.robot_at[path[k]]
+            assert sim.episode.slot_of[rid] == path[k]
+            assert math.dist(sim.episode.world.position(rid), pos_before[path[k]]) <= 0.05 * radius
         # Slot <-> robot maps stay a bijection.
-        assert len(set(sim.robot_at.values())) == len(sim.robot_at)
-        assert all(sim.slot_of[r] == s for s, r in sim.robot_at.items())
+        assert len(set(sim.episode.robot_at.values())) == len(sim.episode.robot_at)
+        assert all(sim.episode.slot_of[r] == s for s, r in sim.episode.robot_at.items())
     assert checked >= 1, "no accepted push along a path of >= 3 slots occurred"
 
 
@@ -241,7 +241,7 @@ def test_push_moves_every_robot_on_the_path_one_slot(rules):
     "rules, size", [("swarmphys", (6.0, 4.0)), ("thesis", (6.0, 4.0)), ("swarmphys", (10.0, 6.0))]
 )
 def test_coverage_terminates_and_never_repeats_an_item(rules, size):
-    sim = Simulation(room(*size, rules))
+    sim = CoveragePhase(room(*size, rules))
     planner = sim.planner
     tried = []
     for _ in range(500):
@@ -256,7 +256,7 @@ def test_coverage_terminates_and_never_repeats_an_item(rules, size):
         assert len(path) - 1 == planner.hop[path[-1]]
         assert all(path[k + 1] in planner.b[path[k]] for k in range(len(path) - 1))
         tried.append((exp.item, path[-1], exp.follow))
-        sim.cycle(exp)
+        sim.deployment.cycle(exp)
     else:
         pytest.fail("coverage did not terminate within 500 cycles")
     assert len(tried) > 0
@@ -349,22 +349,22 @@ def test_planner_fence_and_choices_do_not_depend_on_headings(rules):
 
 
 def test_simulation_fence_unchanged_when_every_robot_turns():
-    sim = Simulation(room(10.0, 6.0))
+    sim = CoveragePhase(room(10.0, 6.0))
     for _ in range(25):
         exp = sim.planner.next_expansion()
         if exp is None:
             break
-        sim.cycle(exp)
-    slots = list(sim.robot_at)
+        sim.deployment.cycle(exp)
+    slots = list(sim.episode.robot_at)
     assert len(slots) >= 5
     fence = fence_sides(sim.planner.b)
     old = {s: dict(v) for s, v in sim.planner.b.items()}
     turn = {}
     for k, s in enumerate(slots):
-        rid = sim.robot_at[s]
+        rid = sim.episode.robot_at[s]
         turn[s] = 0.9 * k - 2.0
-        sim.world.set_angle(rid, sim.world.angle(rid) + turn[s])
-    sim._observe(slots)
+        sim.episode.world.set_angle(rid, sim.episode.world.angle(rid) + turn[s])
+    sim.perception.observe(slots)
     assert fence_sides(sim.planner.b) == fence
     assert {s: set(v) for s, v in sim.planner.b.items()} == {s: set(v) for s, v in old.items()}
     for s, view in sim.planner.b.items():
@@ -416,7 +416,7 @@ def test_drive_into_a_robot_it_already_touches_stops_at_once():
 
 
 def test_thesis_coverage_keeps_robots_out_of_walls():
-    from swarmphys.phases.coverage import run_coverage
+    from swarmphys.phases.run import run_coverage
 
     scn = room(6.0, 4.0, "thesis", radius=0.1)
     res = run_coverage(scn)
@@ -492,8 +492,7 @@ class _Mirror:
 def _open_fence(p: CoveragePlanner, chosen) -> set[EdgeItem]:
     """Fence sides the planner still holds for later (queued, waiting for a base or for their
     second chance), plus the one it chose."""
-    held = [item for *_, item in p._heap] + [item for *_, item in p._later] + [chosen.item]
-    held += [item for items in p._stranded.values() for item in items]
+    held = [*p.held_items(), chosen.item]
     return {
         i
         for i in held
@@ -501,7 +500,7 @@ def _open_fence(p: CoveragePlanner, chosen) -> set[EdgeItem]:
         and i not in p.closed
         and i.b in p.b[i.a]
         and i.side in uncovered_sides(p.b, i.a, i.b)
-        and not p._is_obstacle(i.a, i.b, i.side)
+        and not p.is_obstacle(i.a, i.b, i.side)
     }
 
 
@@ -526,13 +525,13 @@ def test_baseline_and_incremental_planner_agree_cycle_by_cycle(floor, rules, mon
     from swarmphys import load_scenario
     from swarmphys.phases import coverage as simulation
 
-    def mirrored(*args, **kwargs) -> _Mirror:  # whatever Simulation passes
+    def mirrored(*args, **kwargs) -> _Mirror:  # whatever CoveragePhase passes
         shadow = CoveragePlanner(*args, **kwargs)
         shadow.incremental = False  # the baseline: everything recomputed each cycle
         return _Mirror(CoveragePlanner(*args, **kwargs), shadow)
 
     monkeypatch.setattr(simulation, "CoveragePlanner", mirrored)
-    sim = simulation.Simulation(load_scenario(floor, rules=rules))
+    sim = simulation.CoveragePhase(load_scenario(floor, rules=rules))
     inc, base = sim.planner.primary, sim.planner.shadow
     cycles = fence_cycles = 0
     for exp in _expansions(inc):
@@ -540,13 +539,13 @@ def test_baseline_and_incremental_planner_agree_cycle_by_cycle(floor, rules, mon
         assert other is not None
         fence = _open_fence(inc, exp)
         assert fence == _open_fence(base, other)
-        oracle = {EdgeItem(*t) for t in fence_sides(inc.b) if not inc._is_obstacle(*t)}
+        oracle = {EdgeItem(*t) for t in fence_sides(inc.b) if not inc.is_obstacle(*t)}
         assert fence == oracle - inc.closed
         assert inc.hop == base.hop == nx.single_source_shortest_path_length(inc.graph(), min(inc.bases))
         if isinstance(exp.item, EdgeItem) and isinstance(other.item, EdgeItem):
             assert len(exp.path) == len(other.path)  # both take a nearest open side
         fence_cycles += bool(fence)
-        sim.cycle(exp)
+        sim.deployment.cycle(exp)
         cycles += 1
     assert base.next_expansion() is None  # the baseline finds nothing open either
     assert cycles > 50 and fence_cycles > 25

@@ -19,7 +19,7 @@ from swarmphys.algorithms.redundancy import (
     opens_hole,
 )
 from swarmphys.analysis.metrics import coverage_fraction
-from swarmphys.phases.coverage import Simulation
+from swarmphys.phases.coverage import CoveragePhase
 from tests.unit.test_rips import bearings
 
 
@@ -114,8 +114,8 @@ def test_a_removal_that_splits_the_network_opens_a_hole() -> None:
     assert opens_hole(bs, Without(bs, 2), sorted(bs[2]), 1e-9)
 
 
-def _finished(name: str, **kw) -> Simulation:
-    sim = Simulation(load_scenario(name, p_rim=0.0, **kw))
+def _finished(name: str, **kw) -> CoveragePhase:
+    sim = CoveragePhase(load_scenario(name, p_rim=0.0, **kw))
     assert sim.run() == (True, "")
     return sim
 
@@ -126,24 +126,30 @@ def test_an_interior_robot_is_found_redundant_and_removed_with_coverage_kept() -
     tri = next(
         (i, j, k) for i in sorted(b) for j in sorted(b[i]) for k in sorted(b[j]) if i < j < k and k in b[i]
     )
-    before = coverage_fraction(scn, sim._alive_positions())
-    centre = tuple(np.mean([sim.slot_pos[s] for s in tri], axis=0))
+    before = coverage_fraction(scn, sim.episode.alive_positions())
+    centre = tuple(np.mean([sim.episode.slot_pos[s] for s in tri], axis=0))
     extra_slot = sim.planner.new_slot()
-    extra = sim._spawn(centre)
-    sim._assign(extra_slot, extra)
-    sim._observe([extra_slot])
+    extra = sim.episode.spawn(centre)
+    sim.episode.assign(extra_slot, extra)
+    sim.perception.observe([extra_slot])
     assert sim.redundancy.candidates(sim.planner.b, sim.planner.bases) == [extra_slot]
     track: list[tuple[float, float]] = []
-    sim.on_snapshot = lambda s: track.extend(p for i, p in zip(s.ids, s.positions, strict=True) if i == extra)
-    sim.every = 1
-    assert sim.remove_redundant(final=True)
-    assert extra not in sim.world.robot_ids() and sim.removed == 1 and sim.return_failures == 0
+    sim.episode.on_snapshot = lambda s: track.extend(
+        p for i, p in zip(s.ids, s.positions, strict=True) if i == extra
+    )
+    sim.episode.every = 1
+    assert sim.removal.remove_redundant(final=True)
+    assert (
+        extra not in sim.episode.world.robot_ids()
+        and sim.removal.removed == 1
+        and sim.removal.return_failures == 0
+    )
     # it drove home: its last position was at the base station, far from where it stood
     assert math.dist(track[-1], scn.base_stations[0]) < 0.05 * scn.robot.radius
     assert math.dist(track[0], centre) <= 0.8 * scn.robot.radius + 1e-9  # one physics step from its place
-    assert coverage_fraction(scn, sim._alive_positions()) == pytest.approx(before)
+    assert coverage_fraction(scn, sim.episode.alive_positions()) == pytest.approx(before)
     assert sim.planner.next_expansion() is None  # no side opened
-    assert not sim.remove_redundant(final=True)  # nothing else to remove
+    assert not sim.removal.remove_redundant(final=True)  # nothing else to remove
 
 
 def test_a_move_that_makes_a_bare_new_link_opens_a_hole() -> None:

@@ -14,7 +14,7 @@ from shapely.geometry import LineString, Point, Polygon
 from swarmphys.algorithms.roadmap import Roadmap, link_midpoints
 from swarmphys.bodies.car import Car, FrontWheeledCar
 from swarmphys.bodies.disc import DiscRobot
-from swarmphys.control.car_follow import CarController
+from swarmphys.control.car_follow import CarFollower
 from swarmphys.control.car_law import LawParams, Odometry
 from swarmphys.world.physics import World
 
@@ -93,7 +93,7 @@ def _drive(route, start, heading, guard: bool, seconds: float = 60.0):
     w.add_robot(1, *DiscRobot(R).build(start, heading))
     w.set_driven(1, True)
     car = Car(w, 1, MODEL)
-    ctl = CarController(MODEL, "heuristic", PARAMS, route, switch=2 * R, dt=w.dt, margin=0.3 * R)
+    ctl = CarFollower(MODEL, "heuristic", PARAMS, route, switch=2 * R, dt=w.dt, margin=0.3 * R)
     prev, walls = (start[0], start[1], heading), 0
     for _ in range(round(seconds / w.dt)):
         x, y = w.position(1)

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from swarmphys.scenario.spec import (
+from swarmphys.scenario import (
     DEFAULT_SCENARIO,
     RobotSpec,
     Scenario,

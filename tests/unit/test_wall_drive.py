@@ -1,4 +1,4 @@
-"""The wall-following drive of a second chance (issue 8) and the planner's contract for it."""
+"""The wall-following drive of a second chance and the planner's contract for it."""
 
 from __future__ import annotations
 
@@ -7,8 +7,9 @@ import math
 import pytest
 from shapely.geometry import LineString, Point, Polygon
 
-from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem, Outcome, _watched
+from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem, Outcome
 from swarmphys.algorithms.placement import RayDrive
+from swarmphys.algorithms.screen import watched
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.drives import Controller
 from swarmphys.world.physics import World
@@ -40,7 +41,7 @@ def test_a_goal_straight_behind_a_pillar_is_reached_round_it(hand: int) -> None:
     w, ctl = _world(_ring(PILLAR), (0.0, 0.0))
     goal = (4.5, 0.0)  # straight behind the middle of the face it hits: no slide gets round
     first = ctl.test_drive(1, goal, [])
-    assert first.status == "wall"  # the drive of the rules before issue 8 stops there
+    assert first.status == "wall"  # the straight test drive (no wall following) stops there
     w.move_back(1, (0.0, 0.0))
     pts = _track(ctl)
     res = ctl.wall_drive(1, goal, [], hand=hand)
@@ -161,7 +162,7 @@ def test_what_a_second_chance_must_see_to_become_a_slot() -> None:
     assert not p.accepts(Outcome("arrived", True, stalled=True, seen=(1, 7)), second)
     # gave up or wedged: it was in covered space all along
     assert not p.accepts(Outcome("stuck", True, stalled=True, seen=(1,)), second)
-    # a first drive is judged as before issue 8
+    # a first drive (no wall following) is judged as the straight test drive is
     first = Expansion(GapItem(1, -1, 2), (1,), RayDrive(1, 0.0), (1,))
     assert p.accepts(Outcome("sight", True), first) and not p.accepts(Outcome("wall", True), first)
 
@@ -207,23 +208,23 @@ def test_the_screen_skips_a_wall_met_head_on_with_robots_along_it_both_ways() ->
     """The wall lies across sensor 0 (tangents at +-90 degrees). A room's wall facing a fence
     side: robots stand beside the stop both ways (here 30 degrees off the wall each way, as the
     edge's two ends 0.4 r_v either side and 0.23 r_v back would be seen)."""
-    assert _watched(_wall_stop([120.0], goal=0.0, home=-120.0))
-    assert _watched(_wall_stop([125.0, -150.0], goal=10.0, home=180.0))
+    assert watched(_wall_stop([120.0], goal=0.0, home=-120.0))
+    assert watched(_wall_stop([125.0, -150.0], goal=10.0, home=180.0))
     # two sensors pressed (0 and 45 degrees): the wall's normal is their mean, 22.5 degrees
-    assert _watched(_wall_stop([140.0], goal=20.0, home=-100.0, touches=(0.0, 45.0)))
+    assert watched(_wall_stop([140.0], goal=20.0, home=-100.0, touches=(0.0, 45.0)))
 
 
 def test_the_screen_keeps_a_corridor_end_an_oblique_wall_and_a_blind_stop() -> None:
     # a file's end in a corridor: robots only behind it (the drive hit the end wall or a side)
-    assert not _watched(_wall_stop([180.0, 170.0], goal=0.0, home=178.0))
-    assert not _watched(_wall_stop([175.0], goal=0.0, home=100.0))  # behind and one side only
+    assert not watched(_wall_stop([180.0, 170.0], goal=0.0, home=178.0))
+    assert not watched(_wall_stop([175.0], goal=0.0, home=100.0))  # behind and one side only
     # a wall met at a slant (a spike's side, a pillar's face): it leads somewhere else
-    assert not _watched(_wall_stop([120.0], goal=45.0, home=-120.0))
-    assert not _watched(_wall_stop([120.0], goal=-40.0, home=-120.0))
+    assert not watched(_wall_stop([120.0], goal=45.0, home=-120.0))
+    assert not watched(_wall_stop([120.0], goal=-40.0, home=-120.0))
     # robots near one tangent only (a pillar face with a pocket beyond its end)
-    assert not _watched(_wall_stop([100.0, 130.0], goal=0.0, home=150.0))
+    assert not watched(_wall_stop([100.0, 130.0], goal=0.0, home=150.0))
     # no touch (a drive a robot stopped) or no odometry: nothing to screen on
-    assert not _watched(Outcome("wall", True, (), view=((3, 2.0), (4, -2.0)), goal=0.0, home=math.pi))
+    assert not watched(Outcome("wall", True, (), view=((3, 2.0), (4, -2.0)), goal=0.0, home=math.pi))
 
 
 @pytest.mark.parametrize("screen", [True, False])

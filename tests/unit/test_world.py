@@ -108,7 +108,7 @@ def test_parking_makes_a_robot_static_and_driving_dynamic():
     R = 0.25
     w = World([], R)
     w.add_robot(3, *DiscRobot(R).build((1.0, 2.0), 0.5))
-    body = w._bodies[3]
+    body = w.body(3)
     assert body.body_type == pymunk.Body.STATIC  # robots are added parked
     assert not w.is_driven(3)
     w.set_driven(3, True)

@@ -1,0 +1,346 @@
+"""One deployment step of the coverage phase (7.3-7.4, 8.1.5): each base station's expansion
+is test-driven; each accepted one's push then runs, all in the same physics steps, and the
+robots that moved perceive again.
+
+Where robots really go is the world's; what they decide is the planner's. The acceptance test
+of 7.4 (is there room for a new robot after an impact?) is decided here on the drive's record.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, Outcome
+from swarmphys.analysis.footprints import Footprints
+from swarmphys.control.drives import Controller
+from swarmphys.control.result import DriveStatus
+from swarmphys.phases.episode import Episode
+from swarmphys.phases.live import LiveCoverage
+from swarmphys.phases.perception import Perception, Timers
+from swarmphys.world.sensing import wrap_angle
+
+__all__ = ["MIN_ROOM", "Deployment", "Placed"]
+
+Point = tuple[float, float]
+
+# Room for a new robot (7.4) needs at least this fraction of r_v of travel (below every shipped
+# floor's two diameters, 4 R >= 0.1 r_v, so their runs are unchanged).
+MIN_ROOM = 0.09
+
+
+@dataclass(frozen=True)
+class Placed:
+    """An accepted test drive: its expansion, the new slot and the robot holding it."""
+
+    exp: Expansion
+    slot: int
+    driver: int
+    outcome: Outcome
+    from_base: bool
+    path: tuple[Point, ...] = ()  # where a wall-following drive went (to retrace)
+
+
+class Deployment:
+    """Test drives and pushes on the episode, as the planner chooses them."""
+
+    def __init__(
+        self,
+        episode: Episode,
+        planner: CoveragePlanner,
+        controller: Controller,
+        perception: Perception,
+        live: LiveCoverage,
+        timers: Timers,
+        place_rng: np.random.Generator,
+        footprints: Footprints | None = None,
+    ) -> None:
+        self.episode, self.planner, self.controller = episode, planner, controller
+        self.perception, self.live, self.timers = perception, live, timers
+        self.place_rng = place_rng
+        # ground truth of the steps of several base stations, on request: how close the bodies
+        # of two expansions of a step came
+        self.footprints = footprints
+        self.shared_steps = 0  # steps in which two or more base stations deployed
+        self.rejected = 0
+        self.retracted = 0  # accepted drives of a step whose push could not run (several bases)
+        self._tracing: Footprints | None = None  # set while a step of several expansions runs
+
+    def sample(self) -> None:
+        """The physics-step hook's part: where the bodies of a step of several expansions are."""
+        if self._tracing is not None:
+            self._tracing.sample(self.episode.moving)
+
+    def figures(self) -> dict[str, Any]:
+        """Several base stations only: steps that deployed from two or more of them, accepted
+        drives retracted because their push could not run, and (with footprints) the
+        smallest gaps (centre distance - 2R), ground truth, between two test drives of one
+        step (whole footprints) and between the robots of two pushes (at one instant)."""
+        if len(self.episode.bases) < 2:
+            return {}
+        out: dict[str, Any] = {"shared_steps": self.shared_steps, "retracted": self.retracted}
+        if self.footprints is not None:
+            out.update(self.footprints.figures())
+        return out
+
+    # -- one step -----------------------------------------------------------------------------
+    def cycle(self, exp: Expansion) -> bool:
+        """Test drive, then push along the path if the planner accepts; True if a slot was added."""
+        placed = self.try_drive(exp)
+        if placed is None:
+            return False
+        self.settle([placed])
+        return True
+
+    def round(self, exps: list[Expansion]) -> int:
+        """One deployment step (8.1.5): each base station's expansion is test-driven, then every
+        accepted one's push runs in the same physics steps. Returns the robots placed."""
+        if len(exps) == 1:
+            return int(self.cycle(exps[0]))
+        self.shared_steps += 1
+        self._tracing = self.footprints
+        try:
+            placed = [p for e in exps if (p := self.try_drive(e)) is not None]
+            if self._tracing is not None:
+                self._tracing.pushes()
+                for p in placed:  # a placed driver stands in its new slot while the pushes run
+                    self._tracing.own(p.driver, p.exp.path[0])  # (or drives back, retracted)
+            placed = self.routes(placed)
+            if placed:
+                self.settle(placed)
+        finally:
+            if self._tracing is not None:
+                self._tracing.end(len(exps))
+            self._tracing = None
+        return len(placed)
+
+    def routes(self, placed: list[Placed]) -> list[Placed]:
+        """The pushes of a step. Under the closest protocol their paths and kept slots are
+        disjoint by construction (`CoveragePlanner.next_round`), as before. Under the share
+        protocol paths run apart: no slot of one is on another or next to one (base stations
+        aside): side by side, movers of two pushes bump into each other, and two links that
+        cross have neighbouring ends, so paths apart never cross. In the order the planner
+        chose them (its first is never moved), an accepted expansion whose path comes near an
+        earlier push is pushed along a detour from its base station, or, with none, retracted:
+        its driver goes back and its item is open again (`CoveragePlanner.detour`, `retract`)."""
+        apart = self.planner.protocol == "share"
+        near: set[int] = set()  # the slots of the paths pushed so far (and, apart, their neighbours)
+        out = []
+        for p in placed:
+            path = p.exp.path
+            if near & set(path[1:] if apart else path):
+                detour = self.planner.detour(p.exp, near)
+                if detour is None:
+                    self._retract(p)
+                    continue
+                p = replace(p, exp=replace(p.exp, path=detour))
+                path = detour
+            near |= self.planner.beside([path]) if apart else set(path)
+            out.append(p)
+        return out
+
+    def _retract(self, p: Placed) -> None:
+        """An accepted drive whose push cannot run this step: back to the slot it left."""
+        ep = self.episode
+        driver_slot = p.exp.path[-1]
+        del ep.robot_at[p.slot]
+        del ep.slot_pos[p.slot]
+        ep.slot_of[p.driver] = driver_slot
+        self.planner.retract(p.slot, p.exp.item)
+        self.retracted += 1
+        ep.moving = {p.driver}
+        t0 = time.perf_counter()
+        self._go_back(p.driver, driver_slot, p.from_base, p.path)
+        self.timers.physics += time.perf_counter() - t0
+        ep.moving = set()
+
+    # -- the test drive (7.3, 7.4) ------------------------------------------------------------
+    def try_drive(self, exp: Expansion) -> Placed | None:
+        """The test drive of one expansion; on acceptance the driver holds a new slot."""
+        ep = self.episode
+        path = exp.path
+        driver_slot = path[-1]
+        from_base = driver_slot in ep.bases
+        where = ep.slot_pos
+        heading = {s: ep.world.angle(ep.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
+        driver = ep.spawn(ep.bases[driver_slot]) if from_base else ep.robot_at[driver_slot]
+        if self._tracing is not None:
+            self._tracing.own(driver, path[0])
+        goal = self.controller.goal(exp.drive, where, heading)
+        r_p = ep.scn.coverage.placement_noise
+        if r_p > 0.0:  # footnote 6: newPlace = targetPlace + N(0, r_p^2 I), the controller misses
+            dx, dy = self.place_rng.normal(0.0, r_p, 2)
+            goal = (goal[0] + float(dx), goal[1] + float(dy))
+        keep = [where[k] for k in exp.keep]
+        start = ep.world.position(driver)
+        ep.moving = {driver}
+        t0 = time.perf_counter()
+        release = ep.bases.get(driver_slot)
+        if exp.follow:  # a second chance: slide along and follow the walls it meets
+            res = self.controller.wall_drive(
+                driver, goal, keep, release=release, hand=exp.follow, inert=ep.dead.keys()
+            )
+        else:
+            res = self.controller.test_drive(
+                driver, goal, keep, release=release, keep_all=self.planner.rules == "thesis"
+            )
+        status = res.status
+        if status == DriveStatus.ROBOT and res.touched and all(t in ep.dead for t in res.touched):
+            status = DriveStatus.INERT  # the body it touched answers no message: a dead robot (8.1.4)
+        # 7.4 asks whether there is "enough space for a new robot" after an impact; the thesis
+        # decides it with its metric impact model, we with the body having moved two diameters
+        # and (for robots tiny against r_v) at least MIN_ROOM r_v: a place a step away from the
+        # old one adds nothing to the network.
+        radius, visibility = ep.scn.robot.radius, ep.scn.robot.visibility
+        outcome = Outcome(
+            status,
+            res.travelled >= max(4.0 * radius, MIN_ROOM * visibility),
+            tuple(s * 2 * math.pi / ep.world.touch_sensors for s in res.wall_sensors),
+            res.stalled,
+            self.seen(driver, None if from_base else driver_slot) if exp.follow else (),
+            *(
+                self.stop_view(driver, goal, start)
+                if status == DriveStatus.WALL and not exp.follow and self.planner.screen
+                else ((), None, None)
+            ),
+        )
+        # A drive stopped by a dead body stays where it stopped, under both rule sets: the dead
+        # robot stood where a robot was needed, and its replacement takes the place beside it.
+        accepted = outcome.room if status == DriveStatus.INERT else self.planner.accepts(outcome, exp)
+        if not accepted:
+            self.planner.reject(exp.item, outcome)
+            self.rejected += 1
+            if self._go_back(driver, driver_slot, from_base, res.path, stay=bool(exp.follow)):
+                self.timers.physics += time.perf_counter() - t0
+                ep.moving = set()
+                return None
+            # a wall follower that cannot find its way back but still sees the network stays
+            # where it is, as a new slot, and the push refills the slot it left
+        else:
+            self.planner.close(exp.item)
+        self.timers.physics += time.perf_counter() - t0
+        new_slot = self.planner.new_slot()
+        self.planner.record_origin(new_slot, exp.item)
+        ep.assign(new_slot, driver)
+        return Placed(exp, new_slot, driver, outcome, from_base, res.path)
+
+    def stop_view(
+        self, rid: int, goal: Point, start: Point
+    ) -> tuple[tuple[tuple[int, float], ...], float, float]:
+        """What a driver a wall stopped knows where it stands, in its own frame: (slot, bearing)
+        of each robot of the network its camera sees, and the bearings of its goal and of the
+        place it started from (odometry of the drive: the controller's record of where it went)."""
+        ep = self.episode
+        per = ep.camera.perceive(rid)
+        view = tuple(sorted((ep.slot_of[o], b) for o, b in per.bearings.items() if o in ep.slot_of))
+        (x, y), heading = ep.world.position(rid), ep.world.angle(rid)
+        goal_b = wrap_angle(math.atan2(goal[1] - y, goal[0] - x) - heading)
+        home_b = wrap_angle(math.atan2(start[1] - y, start[0] - x) - heading)
+        return view, goal_b, home_b
+
+    def seen(self, rid: int, left: int | None = None) -> tuple[int, ...]:
+        """Slots whose robots rid sees (its camera, at the end of a drive), and the slot `left`
+        that rid left if it sees that place (the push refills it)."""
+        ep = self.episode
+        out = [ep.slot_of[o] for o in ep.camera.neighbours(rid) if o in ep.slot_of and o != rid]
+        if left is not None and left not in out:
+            p, q = ep.world.position(rid), ep.slot_pos[left]
+            if math.dist(p, q) < ep.scn.robot.visibility and ep.world.line_of_sight(p, q):
+                out.append(left)
+        return tuple(out)
+
+    def _go_back(
+        self, driver: int, slot: int, from_base: bool, path: tuple[Point, ...] = (), stay: bool = False
+    ) -> bool:
+        """The rejected driver returns to its slot (or into its base station); False when it
+        could not and stays where it is (`stay`, and it sees a robot of the network)."""
+        ep = self.episode
+        if from_base:  # it goes back into its base station (the base robot stands there)
+            ep.unspawn(driver)
+            return True
+        if len(path) > 2:  # it went along walls: back the way it came
+            self.controller.retrace(driver, path)
+        if not self.controller.move_all({driver: ep.slot_pos[slot]}, avoid=bool(ep.dead))[driver]:
+            if stay and self.seen(driver, slot):
+                return False
+            ep.assign(slot, driver)  # blocked on the way back: the slot is where it stopped
+            self.perception.observe([slot])
+        return True
+
+    # -- the push (7.3, 8.1.4) ----------------------------------------------------------------
+    def settle(self, placed: list[Placed]) -> None:
+        """Push along every accepted expansion's path at once, then perceive what changed."""
+        ep = self.episode
+        t0 = time.perf_counter()
+        changed = [p.slot for p in placed]
+        paths = [p.exp.path for p in placed if not p.from_base]
+        if paths:
+            changed += self.push_paths(paths)
+        self.timers.physics += time.perf_counter() - t0
+        ep.moving = set()
+        ep.just_placed = placed[-1].driver
+        self.perception.observe(changed)
+        for p in placed:
+            if len(p.path) > 2 and p.slot not in self.planner.hop and p.slot in ep.robot_at:
+                self._reconnect(p)
+        self.live.track(changed)
+        for p in placed:
+            if p.outcome.wall_touches and self.planner.rules == "thesis":
+                self.planner.record_walls(p.slot, p.outcome.wall_touches)
+
+    def _reconnect(self, p: Placed) -> None:
+        """A wall follower placed where its last link was to the slot it left sees nobody if the
+        push could not refill that slot where it was (the mover went round a corner and got
+        stuck): it drives back along its way (odometry) until it sees a robot of the network
+        again, and its slot is where it stops."""
+        ep = self.episode
+        rid, hop = p.driver, self.planner.hop
+        ep.moving = {rid}
+        for q in reversed(p.path[:-1]):
+            if any(ep.slot_of.get(o) in hop for o in ep.camera.neighbours(rid)):
+                break
+            self.controller.move_all({rid: q})
+        ep.moving = set()
+        ep.slot_pos[p.slot] = ep.world.position(rid)
+        self.perception.observe([p.slot])
+
+    def push_paths(self, paths: list[tuple[int, ...]]) -> list[int]:
+        """Every robot on each path moves one slot forward and a new robot leaves each path's base
+        (8.1.4); the paths (one per base station) move in the same physics steps. Returns the
+        slots whose robots did not arrive (they need a new look).
+
+        Each mover drives to where the robot ahead stood and, as the visual-homing controller
+        converges to the bearings its predecessor saw (7.2.2), takes its heading too; so only
+        movers that did not arrive need a new look. Pushes go round dead bodies.
+        """
+        ep = self.episode
+        movers: list[int] = []
+        dest: list[int] = []
+        release: dict[int, Point] = {}
+        for path in paths:
+            newcomer = ep.spawn(ep.bases[path[0]])
+            release[newcomer] = ep.bases[path[0]]
+            movers += [newcomer] + [ep.robot_at[s] for s in path[1:-1]]
+            if self._tracing is not None:
+                for r in movers[len(movers) - len(path) + 1 :]:
+                    self._tracing.own(r, path[0])
+            dest += list(path[1:])
+        targets = {r: ep.slot_pos[d] for r, d in zip(movers, dest, strict=True)}
+        headings = {r: ep.world.angle(ep.robot_at[d]) for r, d in zip(movers, dest, strict=True)}
+        ep.moving = set(movers)
+        arrived = self.controller.move_all(targets, release=release, avoid=bool(ep.dead))
+        if self.planner.second_chances:  # (swarmphys) a mover a wall corner holds goes round it
+            arrived |= {r: self.controller.drive_round(r, targets[r]) for r, ok in arrived.items() if not ok}
+        stale = []
+        for r, d in zip(movers, dest, strict=True):
+            ep.robot_at[d], ep.slot_of[r] = r, d
+            if arrived[r]:  # within tolerance of the slot; the slot itself does not drift
+                ep.world.set_angle(r, headings[r])
+            else:
+                ep.slot_pos[d] = ep.world.position(r)
+                stale.append(d)
+        return stale

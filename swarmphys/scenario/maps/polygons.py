@@ -1,0 +1,159 @@
+"""From free cells to a floor polygon: clearance, obstacle specks, the medial axis and its necks
+(narrow passages), and a simplification to about R that keeps every narrow passage open.
+
+The outline is simplified with every traced vertex near a narrow passage pinned; the regions
+robot centres can reach must then be connected as before (`passability_faults`), else the
+vertices around the faults are pinned too and the simplification runs again.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import shapely
+from scipy import ndimage
+from scipy.spatial import cKDTree
+from shapely.geometry import LineString, MultiLineString, Polygon
+
+from swarmphys.analysis.cells import rasterise
+from swarmphys.scenario.maps.passability import EIGHT, passability_faults
+
+__all__ = ["clearance", "fill_specks", "narrowest", "simplified", "skeleton"]
+
+_REPAIRS = 6  # rounds of pinning the vertices around passability faults, per tolerance
+
+
+def clearance(free: np.ndarray, res: float) -> np.ndarray:
+    """Distance (m) from each free cell's centre to the nearest wall cell's edge (0 on walls).
+
+    Cells outside the image count as walls.
+    """
+    padded = np.pad(free, 1, constant_values=False)
+    d = ndimage.distance_transform_edt(padded)[1:-1, 1:-1]
+    return np.where(free, (np.asarray(d) - 0.5) * res, 0.0)
+
+
+def fill_specks(region: np.ndarray, max_cells: float) -> tuple[np.ndarray, int]:
+    """region with every enclosed wall island of fewer than max_cells cells made free."""
+    walls, n = ndimage.label(~region, structure=EIGHT)
+    if n == 0:
+        return region, 0
+    sizes = np.bincount(walls.ravel(), minlength=n + 1)
+    border = np.unique(np.concatenate([walls[0], walls[-1], walls[:, 0], walls[:, -1]]))
+    small = sizes < max_cells
+    small[0] = False
+    small[border] = False
+    return region | small[walls], int(np.count_nonzero(small))
+
+
+def skeleton(region: np.ndarray) -> np.ndarray:
+    """The medial axis of a region of cells (ties broken by a fixed seed: the same map, the same
+    polygon)."""
+    from skimage.morphology import medial_axis
+
+    return np.asarray(medial_axis(region, rng=0), dtype=bool)
+
+
+def _necks(skel: np.ndarray, clear: np.ndarray, lo: float, hi: float = math.inf) -> np.ndarray:
+    """(k, 2) (row, col) of the necks of the floor with clearance in [lo, hi]: medial-axis cells
+    where the clearance has a local minimum along the axis (a passage between wider parts; the
+    tips of the axis, in corners, are not necks)."""
+    d = np.where(skel, clear, np.inf)
+    ring = np.ones((3, 3), dtype=bool)
+    ring[1, 1] = False
+    lowest = ndimage.minimum_filter(d, footprint=ring, mode="constant", cval=np.inf)
+    degree = ndimage.convolve(skel.astype(np.int8), ring.astype(np.int8), mode="constant")
+    neck = skel & (degree >= 2) & (clear <= lowest) & (clear >= lo) & (clear <= hi)
+    return np.argwhere(neck)
+
+
+def _simplify(rings: list[np.ndarray], pinned: list[np.ndarray], tol: float) -> Polygon:
+    """Douglas-Peucker (topology preserving, over all rings at once) that keeps pinned vertices."""
+    chains: list[LineString] = []
+    owners: list[int] = []
+    for k, (ring, pin) in enumerate(zip(rings, pinned, strict=True)):
+        idx = np.flatnonzero(pin)
+        if idx.size == 0:
+            chains.append(LineString(np.vstack([ring, ring[:1]])))
+            owners.append(k)
+            continue
+        rolled = np.roll(ring, -idx[0], axis=0)
+        cuts = [*(idx - idx[0]).tolist(), len(ring)]
+        closed = np.vstack([rolled, rolled[:1]])
+        for a, b in itertools.pairwise(cuts):
+            chains.append(LineString(closed[a : b + 1]))
+            owners.append(k)
+    simple = shapely.simplify(MultiLineString(chains), tol, preserve_topology=True)
+    parts = [np.asarray(g.coords) for g in shapely.get_parts(simple)]
+    if len(parts) != len(chains):  # pragma: no cover - GEOS keeps one part per input line
+        raise RuntimeError("simplification changed the number of chains")
+    rebuilt: list[list[np.ndarray]] = [[] for _ in rings]
+    for owner, coords in zip(owners, parts, strict=True):
+        rebuilt[owner].append(coords[:-1])
+    shells = [_drop_collinear(np.vstack(p)) for p in rebuilt]
+    outer, holes = shells[0], [h for h in shells[1:] if len(h) >= 3]
+    return Polygon(outer, holes)
+
+
+def _drop_collinear(ring: np.ndarray) -> np.ndarray:
+    """The ring without vertices that lie on the line through their neighbours (same shape)."""
+    prev, nxt = np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0)
+    cross = (ring[:, 0] - prev[:, 0]) * (nxt[:, 1] - prev[:, 1]) - (ring[:, 1] - prev[:, 1]) * (
+        nxt[:, 0] - prev[:, 0]
+    )
+    keep = np.abs(cross) > 1e-9
+    return ring[keep] if keep.sum() >= 3 else ring
+
+
+def narrowest(skel: np.ndarray, clear: np.ndarray, radius: float) -> tuple[float, tuple[int, int]] | None:
+    """The narrowest passage robots fit through (the neck of smallest clearance >= R): its width
+    and its cell."""
+    necks = _necks(skel, clear, radius)
+    if not len(necks):
+        return None
+    k = int(np.argmin(clear[necks[:, 0], necks[:, 1]]))
+    r, c = necks[k]
+    return 2.0 * float(clear[r, c]), (int(r), int(c))
+
+
+def _pin(tree: cKDTree, pinned: np.ndarray, cells: np.ndarray, reach: np.ndarray, res: float) -> None:
+    """Mark the traced vertices within reach (m, per cell) of the given cells (row, col)."""
+    if not len(cells):
+        return
+    hits = tree.query_ball_point(cells.astype(float), reach / res + 2.0)
+    flat = [i for h in hits for i in h]
+    pinned[np.asarray(flat, dtype=np.int64)] = True
+
+
+def simplified(
+    rings: list[np.ndarray],
+    region: np.ndarray,
+    skel: np.ndarray,
+    clear: np.ndarray,
+    radius: float,
+    tol: float,
+    res: float,
+) -> tuple[Polygon, int] | None:
+    """The outline simplified to tol with the vertices around narrow passages pinned, and how
+    many were pinned; None when no valid polygon with the same passability was found."""
+    tree = cKDTree(np.vstack(rings))
+    offsets = np.cumsum([0] + [len(r) for r in rings])
+    before = clear >= radius
+    robot_cells = math.pi * radius * radius / (res * res)
+    # pin the vertices around every passage a move of tol could close
+    necks = _necks(skel, clear, radius, radius + tol + res)
+    pinned = np.zeros(int(offsets[-1]), dtype=bool)
+    _pin(tree, pinned, necks, clear[necks[:, 0], necks[:, 1]], res)
+    for _ in range(_REPAIRS):  # then pin around whatever the check still finds
+        candidate = _simplify(rings, np.split(pinned, offsets[1:-1]), tol / res)
+        if not candidate.is_valid:
+            return None
+        after = clearance(rasterise(candidate, region.shape), res) >= radius
+        faults = passability_faults(before, after, robot_cells)
+        if not faults.any():
+            return candidate, int(pinned.sum())
+        cells = np.argwhere(faults)
+        _pin(tree, pinned, cells, np.full(len(cells), radius + tol), res)
+    return None

@@ -1,0 +1,51 @@
+"""What a map import made, as `swarmphys import-map` reports it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from swarmphys.scenario.values import Point
+
+__all__ = ["MapReport"]
+
+
+@dataclass(frozen=True)
+class MapReport:
+    """What an import made, for the user (all lengths in m, areas in m^2)."""
+
+    source: str
+    area: float  # free area of the polygon written
+    pixel_area: float  # free area of the kept region on the map, cell by cell
+    obstacles: int
+    vertices: int  # boundary + obstacle vertices written
+    vertices_traced: int  # before simplification
+    specks: int  # obstacle specks smaller than a robot, filled
+    tolerance: float  # the simplification tolerance that passed the passability check
+    pinned: int  # traced vertices kept because they lie by a narrow passage
+    bound_area: int
+    narrowest: float | None  # narrowest passage a robot fits through, on the polygon written
+    narrowest_at: Point | None
+    narrowest_map: float | None  # the same on the map's own cells
+    base: Point
+    base_chosen: bool  # the base is the free point farthest from any wall
+    warnings: tuple[str, ...] = ()
+
+    def lines(self) -> list[str]:
+        """The report as printed by `swarmphys import-map`."""
+        where = f" at ({self.narrowest_at[0]:.2f}, {self.narrowest_at[1]:.2f})" if self.narrowest_at else ""
+        narrow = (
+            f"{self.narrowest:.2f} m{where} (on the map's cells {self.narrowest_map:.2f} m)"
+            if self.narrowest is not None and self.narrowest_map is not None
+            else "none (no passage narrows the floor)"
+        )
+        how = "farthest from any wall" if self.base_chosen else "given"
+        return [
+            *self.warnings,
+            f"free area {self.area:.1f} m^2 (map cells {self.pixel_area:.1f} m^2), "
+            f"area bound {self.bound_area} robots",
+            f"{self.obstacles} obstacles, {self.vertices} vertices (traced {self.vertices_traced}, "
+            f"simplified to {self.tolerance:.3g} m, {self.pinned} pinned by narrow passages), "
+            f"{self.specks} specks smaller than a robot filled",
+            f"narrowest passage kept: {narrow}",
+            f"base station ({self.base[0]:.3f}, {self.base[1]:.3f}) ({how})",
+        ]

@@ -1,0 +1,165 @@
+"""Trajectories out: robot paths, the per-cycle series and the touch events of a run, as tables.
+
+A :class:`TrajectoryRecorder` is a snapshot sink (like the video recorder, it only reads frozen
+snapshots) that also takes the run's per-cycle figures and its touch events. Three tables come out:
+
+- ``robots``: one row per robot per sample (time, step, phase, id, x, y, heading, alive, moving);
+- ``cycles``: one row per deployment cycle (cycle, robots placed, open fence items, computing robots);
+- ``touches``: one row per touch-sensor event (time, step, robot, sensor, kind, other).
+
+:func:`write_trajectories` writes them as CSV (no extra needed) or Parquet (the ``sweep`` extra):
+``FILE`` holds the robot samples, ``<stem>.cycles<ext>`` and ``<stem>.touches<ext>`` beside it.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from swarmphys.snapshot import Snapshot
+from swarmphys.state import write_atomic
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from swarmphys.world.physics import TouchEvent
+
+__all__ = [
+    "CYCLE_COLUMNS",
+    "ROBOT_COLUMNS",
+    "TOUCH_COLUMNS",
+    "Trajectories",
+    "TrajectoryRecorder",
+    "companion_paths",
+    "write_trajectories",
+]
+
+ROBOT_COLUMNS = ("time", "step", "phase", "id", "x", "y", "heading", "alive", "moving")
+CYCLE_COLUMNS = ("cycle", "robots", "fence_items", "computing")
+TOUCH_COLUMNS = ("time", "step", "robot", "sensor", "kind", "other")
+SUFFIXES = (".csv", ".parquet")
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """The three tables of a run as rows (tuples in the order of the *_COLUMNS constants)."""
+
+    robots: tuple[tuple[Any, ...], ...]
+    cycles: tuple[tuple[Any, ...], ...]
+    touches: tuple[tuple[Any, ...], ...]
+
+    def frames(self) -> dict[str, pd.DataFrame]:
+        """The tables as pandas DataFrames ("robots", "cycles", "touches"; pandas: the sweep extra)."""
+        from swarmphys.extras import require
+
+        require("sweep", "trajectories as DataFrames")
+        import pandas as pd
+
+        return {
+            "robots": pd.DataFrame(list(self.robots), columns=list(ROBOT_COLUMNS)),
+            "cycles": pd.DataFrame(list(self.cycles), columns=list(CYCLE_COLUMNS)),
+            "touches": pd.DataFrame(list(self.touches), columns=list(TOUCH_COLUMNS)),
+        }
+
+
+@dataclass
+class TrajectoryRecorder:
+    """Collects the rows while a run goes: call it with each snapshot, `cycle` after each
+    deployment cycle and `touch` for each touch event (the run wires these up)."""
+
+    robots: list[tuple[Any, ...]] = field(default_factory=list)
+    cycles: list[tuple[Any, ...]] = field(default_factory=list)
+    touches: list[tuple[Any, ...]] = field(default_factory=list)
+    dt: float = 1.0 / 60.0  # the physics step, to give each touch event its step number
+
+    def __call__(self, s: Snapshot) -> None:
+        phase = "coverage" if s.dispatch is None else "dispatch"
+        t, step = round(float(s.time), 6), int(s.step)
+        for k in range(len(s.ids)):
+            self.robots.append(
+                (
+                    t,
+                    step,
+                    phase,
+                    int(s.ids[k]),
+                    round(float(s.positions[k, 0]), 6),
+                    round(float(s.positions[k, 1]), 6),
+                    round(float(s.angles[k]), 6),
+                    bool(s.alive[k]),
+                    bool(s.moving[k]),
+                )
+            )
+
+    def cycle(self, robots: int, fence_items: int, computing: int) -> None:
+        self.cycles.append((len(self.cycles) + 1, int(robots), int(fence_items), int(computing)))
+
+    def touch(self, ev: TouchEvent) -> None:
+        self.touches.append(
+            (round(ev.time, 6), round(ev.time / self.dt), ev.robot, ev.sensor, ev.kind, ev.other)
+        )
+
+    def result(self) -> Trajectories:
+        return Trajectories(tuple(self.robots), tuple(self.cycles), tuple(self.touches))
+
+
+def companion_paths(path: str | os.PathLike[str]) -> dict[str, Path]:
+    """Where each table of a trajectories file goes: FILE, <stem>.cycles<ext>, <stem>.touches<ext>."""
+    p = Path(path)
+    return {
+        "robots": p,
+        "cycles": p.with_name(f"{p.stem}.cycles{p.suffix}"),
+        "touches": p.with_name(f"{p.stem}.touches{p.suffix}"),
+    }
+
+
+def check_path(path: str | os.PathLike[str]) -> str | None:
+    """Why `path` cannot take trajectories (its suffix, its folder), or None when it can."""
+    p = Path(path)
+    if p.suffix.lower() not in SUFFIXES:
+        return f"a trajectories file ends in .csv or .parquet, not {p.suffix or 'nothing'!r}"
+    if not p.parent.is_dir():
+        return f"no such folder: {p.parent}"
+    return None
+
+
+def write_trajectories(traj: Trajectories, path: str | os.PathLike[str]) -> dict[str, Path]:
+    """Write the three tables (CSV or Parquet by the suffix of `path`), each atomically."""
+    why = check_path(path)
+    if why is not None:
+        raise ValueError(f"{path}: {why}")
+    out = companion_paths(path)
+    tables = {
+        "robots": (ROBOT_COLUMNS, traj.robots),
+        "cycles": (CYCLE_COLUMNS, traj.cycles),
+        "touches": (TOUCH_COLUMNS, traj.touches),
+    }
+    if Path(path).suffix.lower() == ".csv":
+        for name, (cols, rows) in tables.items():
+            buf = io.StringIO()
+            w = csv.writer(buf, lineterminator="\n")
+            w.writerow(cols)
+            w.writerows(rows)
+            write_atomic(out[name], buf.getvalue())
+        return out
+    frames = traj.frames()
+    from swarmphys.extras import require
+
+    require("sweep", "a Parquet trajectories file")
+    import tempfile
+
+    for name, target in out.items():
+        fd, tmp = tempfile.mkstemp(prefix=target.name + ".", suffix=".part", dir=target.parent)
+        os.close(fd)
+        try:
+            frames[name].to_parquet(tmp, index=False)
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, target)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+    return out
