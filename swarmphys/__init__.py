@@ -8,7 +8,7 @@ pandas DataFrame out; imported on first use, it brings pandas and dask).
 
 from typing import TYPE_CHECKING, Any
 
-from swarmphys.api import render_png, run
+from swarmphys.api import render_png, render_rgb, run
 from swarmphys.phases.results import CoverageResult
 from swarmphys.phases.run import run_coverage
 from swarmphys.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
@@ -29,6 +29,7 @@ __all__ = [
     "load_map",
     "load_scenario",
     "render_png",
+    "render_rgb",
     "run",
     "run_coverage",
     "state_dict",
@@ -41,6 +42,9 @@ __version__ = "0.1.0"
 def __getattr__(name: str) -> Any:
     """`swarmphys.sweep` without importing pandas and dask for every other use of the package."""
     if name == "sweep":
+        from swarmphys.extras import require
+
+        require("sweep", "swarmphys.sweep")
         from swarmphys.sweeps.runner import sweep
 
         return sweep

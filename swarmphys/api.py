@@ -12,24 +12,40 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from swarmphys.phases.results import CoverageResult
+import numpy as np
+
+from swarmphys.phases.results import DEFAULT_MIN_COVERAGE, CoverageResult
 from swarmphys.phases.run import run_scenario
 from swarmphys.render.plan import (
     DEFAULT_DURATION,
+    FAST_FORWARD,
     FramePlan,
     clock_speedup,
     fit_size,
     frame_plan,
     hold_frames,
+    idle_ranges,
 )
-from swarmphys.scenario import Scenario, load_scenario
+from swarmphys.scenario import Scenario
+from swarmphys.scenario.maps.source import load_any
 from swarmphys.snapshot import Snapshot
-from swarmphys.world.physics import DT
+from swarmphys.state import unwritable, write_state
+from swarmphys.trajectories import TrajectoryRecorder, check_path, write_trajectories
+from swarmphys.world.physics import DT, TouchEvent
 
-__all__ = ["count_steps", "plan_frames", "render_png", "render_voronoi_png", "run", "voronoi_png_path"]
+__all__ = [
+    "count_steps",
+    "plan_frames",
+    "render_png",
+    "render_rgb",
+    "render_voronoi_png",
+    "run",
+    "voronoi_png_path",
+]
 
 
 def count_steps(
@@ -38,7 +54,10 @@ def count_steps(
     """Physics steps of each phase of a run, from a headless run (a run is a pure function of
     scenario and seed, and much cheaper without frames): coverage, then each drive of the
     dispatch phase (its frames count from 0 again; it lasts ``time_s`` of simulated time)."""
-    result = run_scenario(scn, incremental=incremental, progress=progress)
+    return _phase_steps(run_scenario(scn, incremental=incremental, progress=progress))
+
+
+def _phase_steps(result: CoverageResult) -> tuple[int, ...]:
     drives = [round(e["time_s"] / DT) for e in (result.dispatch or {}).get("events", [])]
     return (int(result.metrics["physics_steps"]), *drives)
 
@@ -50,12 +69,37 @@ def plan_frames(
     duration: float = DEFAULT_DURATION,
     incremental: bool = True,
     progress: Callable[[int, int], None] | None = None,
+    fast: int = FAST_FORWARD,
 ) -> FramePlan:
     """The stride that gives about ``duration`` seconds of frames at ``fps``, from the physics
     steps that a headless pass counts (the rendered run then takes exactly as many); each event
-    adds one still (its outcome)."""
-    steps = count_steps(scn, incremental=incremental, progress=progress)
-    return frame_plan(steps, fps=fps, duration=duration, stills=len(scn.events))
+    adds one still (its outcome). Cycles that placed no robot pass ``fast`` times faster."""
+    result = run_scenario(scn, incremental=incremental, progress=progress)
+    return frame_plan(
+        _phase_steps(result),
+        fps=fps,
+        duration=duration,
+        stills=len(scn.events),
+        idle=idle_ranges(result.cycles),
+        fast=fast,
+    )
+
+
+VIDEO_SUFFIXES = (".mp4", ".gif")
+
+
+def _check_outputs(**paths: str | os.PathLike[str] | None) -> None:
+    """Refuse, before anything runs, an output the run could not write (as the CLI does)."""
+    for kind, path in paths.items():
+        if path is None:
+            continue
+        why = unwritable(path)
+        if kind == "video" and Path(path).suffix.lower() not in VIDEO_SUFFIXES:
+            why = f"{path}: unsupported video extension {Path(path).suffix!r} (use .mp4 or .gif)"
+        if kind == "trajectories":
+            why = why or check_path(path)
+        if why is not None:
+            raise ValueError(f"{kind}: {why}")
 
 
 def run(
@@ -64,6 +108,7 @@ def run(
     video: str | os.PathLike[str] | None = None,
     png: str | os.PathLike[str] | None = None,
     state: str | os.PathLike[str] | None = None,
+    trajectories: str | os.PathLike[str] | bool | None = None,
     every: int | None = None,
     fps: float = 30.0,
     duration: float = DEFAULT_DURATION,
@@ -71,63 +116,140 @@ def run(
     progress: Callable[[int, int], None] | None = None,
     on_snapshot: Callable[[Snapshot], None] | None = None,
     incremental: bool = True,
+    min_coverage: float = DEFAULT_MIN_COVERAGE,
+    stop: Callable[[], str | None] | None = None,
     **overrides: Any,
 ) -> CoverageResult:
-    """Run coverage of a scenario (path, bundled name or Scenario) with overrides such as
-    seed=, radius=, visibility=, rules=, max_robots=, events=[EventSpec, ...] (replaces the
+    """Run coverage of a scenario (path, bundled name, ROS map .yaml or Scenario) with overrides
+    such as seed=, radius=, visibility=, rules=, max_robots=, events=[EventSpec, ...] (replaces the
     file's), dispatch={"law": "rough", ...}; then the dispatch phase when there are events.
     Optionally write a video (.mp4/.gif, with a PNG of the last frame and
-    `<video name>-voronoi.png`, the Voronoi partition of the covered network, beside it), a PNG alone,
-    and the state file.
+    `<video name>-voronoi.png`, the Voronoi partition of the covered network, beside it), a PNG
+    alone, the state file, and the trajectories (a .csv or .parquet path; True keeps them in
+    ``result.trajectories`` without writing). Outputs that could not be written are refused
+    (ValueError) before anything runs.
 
-    Frames (video or ``on_snapshot``) come every ``every`` physics steps; by default every
-    so many that the video lasts about ``duration`` seconds at ``fps`` (:func:`plan_frames`),
-    the final frame held two seconds more. ``size`` is the box the frame fits in, at the
-    floor's aspect ratio (default: a size at which a robot is a few pixels across).
+    Frames (video, trajectories or ``on_snapshot``) come every ``every`` physics steps; by default
+    every so many that the video lasts about ``duration`` seconds at ``fps`` (:func:`plan_frames`),
+    the final frame held two seconds more. ``size`` is the box the frame fits in, at the floor's
+    aspect ratio. ``result.ok`` says whether the run reached its goal (fence empty, at least
+    ``min_coverage`` of the reachable free space covered, every car at its target); ``stop`` is
+    asked every physics step for a reason to end the run now (Ctrl-C in the CLI).
     """
-    scn = (
-        scenario.with_overrides(**overrides)
-        if isinstance(scenario, Scenario)
-        else load_scenario(scenario, **overrides)
-    )
-    if every is None:
-        wanted = video is not None or on_snapshot is not None
-        every = plan_frames(scn, fps=fps, duration=duration, incremental=incremental).stride if wanted else 4
-    frame_size: tuple[int, int] | None = None
-    if video is not None or png is not None:
-        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-        frame_size = fit_size(scn, size)
-    if video is None:
-        result = run_scenario(
-            scn, on_snapshot=on_snapshot, every=every, progress=progress, incremental=incremental
+    traj_path = trajectories if isinstance(trajectories, str | os.PathLike) else None
+    _check_outputs(video=video, png=png, state=state, trajectories=traj_path)
+    scn = load_any(scenario, **overrides)
+    plan = None
+    if every is None and (video is not None or on_snapshot is not None or bool(trajectories)):
+        plan = plan_frames(scn, fps=fps, duration=duration, incremental=incremental)
+    every = every if every is not None else plan.stride if plan is not None else 4
+    recorder = TrajectoryRecorder(dt=DT) if trajectories else None
+    touches: list[TouchEvent] | None = [] if recorder is not None else None
+    sinks = [f for f in (recorder, on_snapshot) if f is not None]
+    if recorder is not None:
+        progress = _counting(progress, recorder)
+
+    def go(extra: Callable[[Snapshot], None] | None = None) -> CoverageResult:
+        fan = [*sinks, extra] if extra is not None else sinks
+        return run_scenario(
+            scn,
+            on_snapshot=_fan_out(fan),
+            every=every,
+            progress=progress,
+            incremental=incremental,
+            stop=stop,
+            touch_log=touches,
         )
+
+    if video is None:
+        result = go()
     else:
-        from swarmphys.render import Recorder
-
-        assert frame_size is not None  # computed above for every video
-        with Recorder(scn, video, fps=fps, size=frame_size, speedup=clock_speedup(every, fps)) as rec:
-
-            def sink(s: Snapshot) -> None:
-                rec(s)
-                if on_snapshot is not None:
-                    on_snapshot(s)
-
-            result = run_scenario(
-                scn, on_snapshot=sink, every=every, progress=progress, incremental=incremental
-            )
-            rec.finish(result.last or result.final, hold=hold_frames(fps))
+        result = _record_video(scn, go, video, fps, fit_size(scn, size), plan, every)
         png = png or Path(video).with_suffix(".png")
-        if result.final is not None:
-            render_voronoi_png(scn, result.final, voronoi_png_path(video), size=frame_size)
+    result = replace(result, min_coverage=min_coverage)
+    if recorder is not None:
+        recorder.add_final(result.final, result.last)
+        recorder.add_computing(result.metrics.get("computing_per_cycle", []))
+        recorder.touches_from(touches or [])
+        result = replace(result, trajectories=recorder.result())
+    _write_outputs(result, png, state, traj_path, size)
+    return result
+
+
+def _record_video(
+    scn: Scenario,
+    go: Callable[[Callable[[Snapshot], None]], CoverageResult],
+    video: str | os.PathLike[str],
+    fps: float,
+    frame_size: tuple[int, int],
+    plan: FramePlan | None,
+    every: int,
+) -> CoverageResult:
+    """The run with a video recorder among its sinks (its idle cycles hurried by the plan), the
+    final frame held, and the Voronoi picture beside the video."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    from swarmphys.render import Recorder
+
+    speedup = clock_speedup(every, fps)
+    with Recorder(scn, video, fps=fps, size=frame_size, speedup=speedup, plan=plan) as rec:
+        result = go(rec)
+        rec.finish(result.last or result.final, hold=hold_frames(fps))
+    if result.final is not None:
+        render_voronoi_png(scn, result.final, voronoi_png_path(video), size=frame_size)
+    return result
+
+
+def _write_outputs(
+    result: CoverageResult,
+    png: str | os.PathLike[str] | None,
+    state: str | os.PathLike[str] | None,
+    trajectories: str | os.PathLike[str] | None,
+    size: tuple[int, int] | None,
+) -> None:
+    """The PNG of the last frame, the state file and the trajectories, each written atomically."""
     last = result.last or result.final  # the end of the dispatch phase when events ran
     if png is not None and last is not None:
-        assert frame_size is not None
-        render_png(scn, last, png, size=frame_size)
+        render_png(result.scenario, last, png, size=fit_size(result.scenario, size))
     if state is not None:
-        from swarmphys.state import write_state
-
         write_state(result, state)
-    return result
+    if trajectories is not None and result.trajectories is not None:
+        write_trajectories(result.trajectories, trajectories)
+
+
+def _fan_out(sinks: list[Callable[[Snapshot], None]]) -> Callable[[Snapshot], None] | None:
+    """One snapshot sink that hands each frame to every one of `sinks` (None for none)."""
+    if not sinks:
+        return None
+    if len(sinks) == 1:
+        return sinks[0]
+
+    def fan(s: Snapshot) -> None:
+        for f in sinks:
+            f(s)
+
+    return fan
+
+
+def _counting(
+    progress: Callable[[int, int], None] | None, recorder: TrajectoryRecorder
+) -> Callable[[int, int], None]:
+    """The progress callback that also records each cycle's robots and fence items."""
+
+    def update(robots: int, fence: int) -> None:
+        recorder.cycle(robots, fence)
+        if progress is not None:
+            progress(robots, fence)
+
+    return update
+
+
+def render_rgb(scn: Scenario, snapshot: Snapshot, size: tuple[int, int] = (960, 720)) -> np.ndarray:
+    """One frame as an (H, W, 3) uint8 array, for notebooks (matplotlib's imshow, PIL)."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    from swarmphys.render.draw import FrameRenderer
+    from swarmphys.render.video import rgb_array
+
+    return rgb_array(FrameRenderer(scn, size).render(snapshot))
 
 
 def render_png(

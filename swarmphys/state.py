@@ -10,7 +10,7 @@ from typing import Any
 
 from swarmphys.phases.results import CoverageResult
 
-__all__ = ["FORMAT", "state_dict", "write_atomic", "write_state"]
+__all__ = ["FORMAT", "state_dict", "unwritable", "write_atomic", "write_state"]
 
 FORMAT = "swarmphys-state/1"
 
@@ -36,7 +36,23 @@ def state_dict(result: CoverageResult, dispatch: dict[str, Any] | None = None) -
         "edges": [list(e) for e in result.edges],
         "metrics": dict(result.metrics),
         "dispatch": dispatch or result.dispatch or {},
+        # the run's goal, as the exit status tells it: fence empty, coverage, events
+        "goal": {"ok": result.ok, "min_coverage": result.min_coverage, "reason": result.why_not},
     }
+
+
+def unwritable(path: str | os.PathLike[str]) -> str | None:
+    """Why an output file cannot be written at `path` (checked before a run, not after it), or
+    None when it can: a folder there, a missing folder, a folder that is not writable."""
+    p = Path(path)
+    parent = p.resolve().parent
+    if p.is_dir():
+        return f"{p}: is a folder, not a file"
+    if not parent.is_dir():
+        return f"{p}: folder {parent} does not exist"
+    if not os.access(parent, os.W_OK):
+        return f"{p}: folder {parent} is not writable"
+    return None
 
 
 def write_atomic(path: str | os.PathLike[str], text: str) -> Path:

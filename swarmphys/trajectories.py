@@ -20,12 +20,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from swarmphys.phases.results import CYCLE_COLUMNS, ROBOT_COLUMNS, TOUCH_COLUMNS, Trajectories
 from swarmphys.snapshot import Snapshot
 from swarmphys.state import write_atomic
 
 if TYPE_CHECKING:  # pragma: no cover
-    import pandas as pd
-
     from swarmphys.world.physics import TouchEvent
 
 __all__ = [
@@ -38,38 +37,13 @@ __all__ = [
     "write_trajectories",
 ]
 
-ROBOT_COLUMNS = ("time", "step", "phase", "id", "x", "y", "heading", "alive", "moving")
-CYCLE_COLUMNS = ("cycle", "robots", "fence_items", "computing")
-TOUCH_COLUMNS = ("time", "step", "robot", "sensor", "kind", "other")
 SUFFIXES = (".csv", ".parquet")
-
-
-@dataclass(frozen=True)
-class Trajectories:
-    """The three tables of a run as rows (tuples in the order of the *_COLUMNS constants)."""
-
-    robots: tuple[tuple[Any, ...], ...]
-    cycles: tuple[tuple[Any, ...], ...]
-    touches: tuple[tuple[Any, ...], ...]
-
-    def frames(self) -> dict[str, pd.DataFrame]:
-        """The tables as pandas DataFrames ("robots", "cycles", "touches"; pandas: the sweep extra)."""
-        from swarmphys.extras import require
-
-        require("sweep", "trajectories as DataFrames")
-        import pandas as pd
-
-        return {
-            "robots": pd.DataFrame(list(self.robots), columns=list(ROBOT_COLUMNS)),
-            "cycles": pd.DataFrame(list(self.cycles), columns=list(CYCLE_COLUMNS)),
-            "touches": pd.DataFrame(list(self.touches), columns=list(TOUCH_COLUMNS)),
-        }
 
 
 @dataclass
 class TrajectoryRecorder:
-    """Collects the rows while a run goes: call it with each snapshot, `cycle` after each
-    deployment cycle and `touch` for each touch event (the run wires these up)."""
+    """Collects the rows while a run goes: call it with each snapshot and `cycle` after each
+    deployment cycle; the touch events and computing counts come at the end (api.run wires it)."""
 
     robots: list[tuple[Any, ...]] = field(default_factory=list)
     cycles: list[tuple[Any, ...]] = field(default_factory=list)
@@ -94,12 +68,38 @@ class TrajectoryRecorder:
                 )
             )
 
-    def cycle(self, robots: int, fence_items: int, computing: int) -> None:
-        self.cycles.append((len(self.cycles) + 1, int(robots), int(fence_items), int(computing)))
+    def add_final(self, final: Snapshot | None, last: Snapshot | None) -> None:
+        """The end of coverage (the state file's network) as a sample after the last coverage
+        sample, and the end of the dispatch phase as the last sample, where frames missed them."""
+        if final is not None:
+            at = max((k for k, row in enumerate(self.robots) if row[2] == "coverage"), default=-1) + 1
+            done = at > 0 and self.robots[at - 1][1] == int(final.step)
+            if not done:
+                tail = self.robots[at:]
+                del self.robots[at:]
+                self(final)
+                self.robots.extend(tail)
+        if last is not None and (not self.robots or self.robots[-1][1] != int(last.step)):
+            self(last)
 
-    def touch(self, ev: TouchEvent) -> None:
-        self.touches.append(
+    def cycle(self, robots: int, fence_items: int) -> None:
+        """One deployment cycle ended (the run's progress callback): its robots and open items;
+        the robots that computed in it come at the end (`add_computing`)."""
+        self.cycles.append((len(self.cycles) + 1, int(robots), int(fence_items), -1))
+
+    def add_computing(self, per_cycle: list[int]) -> None:
+        """The robots that took part in each cycle's computation (the metrics' computing_per_cycle,
+        one entry per cycle in the same order as the progress calls)."""
+        self.cycles = [
+            (c, r, f, int(per_cycle[k]) if k < len(per_cycle) else -1)
+            for k, (c, r, f, _) in enumerate(self.cycles)
+        ]
+
+    def touches_from(self, events: list[TouchEvent]) -> None:
+        """Every touch event of the run (the world's touch log), in the order they fired."""
+        self.touches.extend(
             (round(ev.time, 6), round(ev.time / self.dt), ev.robot, ev.sensor, ev.kind, ev.other)
+            for ev in events
         )
 
     def result(self) -> Trajectories:

@@ -26,6 +26,7 @@ from swarmphys.cli.scenarios import SCENARIOS
 from swarmphys.cli.subcommand import BadInput, Subcommand
 from swarmphys.cli.sweep import SWEEP
 from swarmphys.cli.view import VIEW
+from swarmphys.extras import MissingExtra
 from swarmphys.scenario import ScenarioError
 
 __all__ = ["SUBCOMMANDS", "main"]
@@ -85,7 +86,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BadInput as e:
         print(f"{e.prog}: error: {e}", file=sys.stderr)
         return 2
-    except ScenarioError as e:
+    except (ScenarioError, MissingExtra) as e:
         print(f"swarmphys: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

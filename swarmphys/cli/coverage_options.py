@@ -22,10 +22,17 @@ __all__ = ["COVERAGE_OPTIONS", "add_coverage_options", "coverage_overrides"]
 # The robot's sensor counts N_s and N_a (7.2, 7.3) belong to the robot model: scenario file only.
 _FILE_ONLY = frozenset({"touch_sensors", "directions"})
 
+# Flags not spelled after their field.
+_FLAGS = {"max_wall_s": "--max-wall"}
+
 _HELP = {
     "rules": "deployment rules",
     "seed": "fixes every random choice (overrides [coverage] seed)",
-    "max_robots": "robots the base stations can emit in all",
+    "max_robots": "robots the base stations can emit in all (default: 10 x the floor's area bound, >= 100)",
+    "max_cycles": "deployment cycles at most (default: 20 x max-robots + 100)",
+    "max_wall_s": "seconds of wall-clock time the coverage phase may take (default: 600 + 0.5 x area bound)",
+    "stall_cycles": "cycles in a row with no robot placed and no fence item closed that end the run "
+    "(default: 4 x max-robots)",
     "p_rim": "probability of removing a redundant robot a cycle",
     "p_failure": "probability that a random robot fails per cycle",
     "placement_noise": "r_p: standard deviation of placement error",
@@ -64,15 +71,17 @@ def add_coverage_options(p: argparse.ArgumentParser) -> None:
     """A flag for each of :data:`COVERAGE_OPTIONS`, named after its field."""
     hints = typing.get_type_hints(CoverageParams)
     for name in COVERAGE_OPTIONS:
-        flag = "--" + name.replace("_", "-")
+        flag = _FLAGS.get(name, "--" + name.replace("_", "-"))
         kind, choices = _kind(hints[name])
         help_text = _HELP.get(name, f"overrides [coverage] {name}")
         if kind is bool:
-            p.add_argument(flag, action=argparse.BooleanOptionalAction, default=None, help=help_text)
+            p.add_argument(
+                flag, dest=name, action=argparse.BooleanOptionalAction, default=None, help=help_text
+            )
         elif choices is not None:
-            p.add_argument(flag, choices=choices, help=help_text)
+            p.add_argument(flag, dest=name, choices=choices, help=help_text)
         else:
-            p.add_argument(flag, type=kind, help=help_text)
+            p.add_argument(flag, dest=name, type=kind, help=help_text)
 
 
 def coverage_overrides(a: argparse.Namespace) -> dict[str, Any]:

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from swarmphys.cli.options import add_map_options, map_options, writable
 from swarmphys.cli.subcommand import BadInput, Subcommand
+from swarmphys.extras import require
 from swarmphys.scenario.maps import DEFAULT_RADIUS, DEFAULT_VISIBILITY, MapImport, import_map
 from swarmphys.scenario.write import scenario_toml
 from swarmphys.state import write_atomic
@@ -53,6 +54,7 @@ def _comment(src: str, a: argparse.Namespace, made: MapImport) -> str:
 
 
 def _handler(a: argparse.Namespace) -> int:
+    require("maps", "swarmphys import-map")
     src = Path(a.map)
     if not src.is_file():
         raise BadInput(f"{src}: no such map file")

@@ -17,6 +17,7 @@ from swarmphys.cli.subcommand import BadInput
 from swarmphys.render.viewer import NoDisplay, open_display
 from swarmphys.scenario import Point
 from swarmphys.scenario.maps import DEFAULT_RADIUS, DEFAULT_VISIBILITY
+from swarmphys.state import unwritable
 
 __all__ = [
     "MAP_ONLY_OPTIONS",
@@ -45,13 +46,9 @@ def frame_size(text: str) -> tuple[int, int]:
 
 def writable(option: str, path: Path) -> None:
     """Refuse an output path before the run rather than after it."""
-    parent = path.resolve().parent
-    if path.is_dir():
-        raise BadInput(f"{option}: {path}: is a folder, not a file")
-    if not parent.is_dir():
-        raise BadInput(f"{option}: {path}: folder {parent} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise BadInput(f"{option}: {path}: folder {parent} is not writable")
+    why = unwritable(path)
+    if why is not None:
+        raise BadInput(f"{option}: {why}")
 
 
 def check_display(option: str, instead: str) -> str | None:

@@ -1,8 +1,10 @@
 """`swarmphys run [SCENARIO]`: coverage (and the dispatch of the scenario's events) on a scenario
 file, a bundled name or a ROS map, written as a video and a state file, or shown in a window.
 
-Exit status: 0 coverage complete (and every event dispatched with every car at its target),
-1 ended incomplete, 2 bad input (refused before anything runs).
+Exit status: 0 the run reached its goal (fence empty, at least --min-coverage of the reachable
+free space covered, every event dispatched with every car at its target), 1 it did not (the
+summary and the state file say why), 2 bad input (refused before anything runs), 130 Ctrl-C
+(the state and the video so far are written whole; a second Ctrl-C exits at once).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from tqdm import tqdm
 
 from swarmphys.api import plan_frames, run
 from swarmphys.cli.coverage_options import add_coverage_options, coverage_overrides
+from swarmphys.cli.interrupt import CtrlC
 from swarmphys.cli.options import (
     MAP_ONLY_OPTIONS,
     add_map_options,
@@ -27,6 +30,8 @@ from swarmphys.cli.options import (
 )
 from swarmphys.cli.subcommand import BadInput, Subcommand
 from swarmphys.cli.summary import summary_line
+from swarmphys.extras import require
+from swarmphys.phases.results import DEFAULT_MIN_COVERAGE
 from swarmphys.render.draw import speed_label
 from swarmphys.render.plan import fit_size
 from swarmphys.render.viewer import Viewer
@@ -39,6 +44,7 @@ from swarmphys.scenario import (
     load_scenario,
 )
 from swarmphys.scenario.maps import is_map_file, load_map
+from swarmphys.trajectories import check_path
 
 __all__ = ["RUN", "VIDEO_EXTS"]
 
@@ -54,6 +60,18 @@ def _arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--out", help="video file, .mp4 or .gif (default: <scenario name>.mp4)")
     p.add_argument("--state", help="write the state file (JSON) here")
+    p.add_argument(
+        "--trajectories",
+        help="write robot paths (one row per robot per frame), the per-cycle series and the touch "
+        "events here: FILE.csv or FILE.parquet, with FILE.cycles.* and FILE.touches.* beside it",
+    )
+    p.add_argument(
+        "--min-coverage",
+        type=float,
+        default=DEFAULT_MIN_COVERAGE,
+        help="the goal: exit 0 only when at least this fraction of the reachable free space is "
+        f"covered (default {DEFAULT_MIN_COVERAGE})",
+    )
     p.add_argument("--radius", type=float, help="robot radius R")
     p.add_argument("--visibility", type=float, help="visibility r_v")
     add_coverage_options(p)
@@ -160,6 +178,7 @@ def _scenario(a: argparse.Namespace) -> Scenario:
     """The scenario the command line names, with its overrides and --event events."""
     overrides = coverage_overrides(a)
     if is_map_file(a.scenario):
+        require("maps", f"reading the ROS map {a.scenario}")
         scn = load_map(a.scenario, **map_options(a), **overrides)
     else:
         given = [f for f in MAP_ONLY_OPTIONS if getattr(a, f) is not None]
@@ -173,39 +192,56 @@ def _scenario(a: argparse.Namespace) -> Scenario:
 def _handler(a: argparse.Namespace) -> int:
     if (a.every is not None and a.every < 1) or a.fps <= 0 or a.duration <= 0:
         raise BadInput("--every must be >= 1, --fps and --duration > 0")
+    if not 0.0 <= a.min_coverage <= 1.0:
+        raise BadInput(f"--min-coverage must lie in [0, 1], got {a.min_coverage:g}")
     scn = _scenario(a)
     out = _check_out(a.out, scn.name, a.no_video)
     if a.state:
         writable("--state", Path(a.state))
+    if a.trajectories:
+        writable("--trajectories", Path(a.trajectories))
+        why = check_path(a.trajectories)
+        if why is not None:
+            raise BadInput(f"--trajectories: {a.trajectories}: {why}")
+        if Path(a.trajectories).suffix.lower() == ".parquet":
+            require("sweep", "--trajectories FILE.parquet")
     driver = check_display("--view", "write a video instead with --out run.mp4") if a.view else None
-    every = a.every if a.every is not None or not (out or a.view) else _plan(scn, a)
+    every = a.every if a.every is not None or not (out or a.view or a.trajectories) else _plan(scn, a)
     viewer = None
     if a.view:
         viewer = Viewer(scn, size=fit_size(scn, a.size), fps=a.fps, stride=every, driver=driver)
     try:
         update, close_bar = _progress(a.quiet)
         try:
-            result = run(
-                scn,
-                video=out,
-                state=a.state,
-                every=every,
-                fps=a.fps,
-                size=a.size,
-                progress=update,
-                on_snapshot=viewer,
-            )
+            with CtrlC() as ctrl_c:
+                result = run(
+                    scn,
+                    video=out,
+                    state=a.state,
+                    trajectories=a.trajectories,
+                    every=every,
+                    fps=a.fps,
+                    size=a.size,
+                    progress=update,
+                    on_snapshot=viewer,
+                    min_coverage=a.min_coverage,
+                    stop=ctrl_c.reason,
+                )
         finally:
             close_bar()
         if not a.quiet:
             video = str(out) if out else None
-            print(summary_line(scn.name, result.metrics, video, result.dispatch), file=sys.stderr)
+            print(
+                summary_line(scn.name, result.metrics, video, result.dispatch, result.why_not, a.min_coverage)
+            )
         if viewer is not None and not result.stopped:
             viewer.hold(result.last or result.final)  # the end stays on screen until q, Esc or close
     finally:
         if viewer is not None:
             viewer.close()
-    return 0 if result.complete and result.events_handled else 1
+    if result.interrupted:
+        return 130
+    return 0 if result.ok else 1
 
 
 RUN = Subcommand("run", "run coverage on a scenario and write a video and a state file", _arguments, _handler)

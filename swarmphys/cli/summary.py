@@ -1,9 +1,11 @@
-"""The one-line human summary of a finished run that `swarmphys run` prints (stderr)."""
+"""The one-line human summary of a finished run that `swarmphys run` prints (on stdout)."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from typing import Any
+
+from swarmphys.phases.results import DEFAULT_MIN_COVERAGE
 
 __all__ = ["certificate_clause", "summary_line", "verdict"]
 
@@ -33,20 +35,38 @@ def verdict(m: Mapping[str, Any]) -> str:
     return f"complete ({lost:.1f} m^2 unreachable)" if lost > 0 else "complete"
 
 
-def certificate_clause(m: Mapping[str, Any]) -> str | None:
-    """What the Betti numbers of the Rips complex say against the floor's holes (de Silva and
-    Ghrist: b0 = 1 and b1 = floor holes means no coverage hole)."""
+def _covered(m: Mapping[str, Any]) -> float:
+    """The measured coverage of what robots can reach (of all free space where all is reachable)."""
+    return float(m.get("coverage_reachable", m["coverage_fraction"]))
+
+
+def certificate_clause(m: Mapping[str, Any], min_coverage: float = DEFAULT_MIN_COVERAGE) -> str | None:
+    """What the Betti numbers of the Rips complex say against the floor's holes. De Silva and
+    Ghrist's certificate (b0 = 1 and b1 = floor holes: no coverage hole) holds only where the
+    network's fence lies on the floor's boundary: it is claimed only for a run whose fence is
+    empty and whose measured coverage reached the goal; otherwise the clause says why not."""
     if "betti" not in m or "floor_holes" not in m:
         return None
     (b0, b1), holes = m["betti"], int(m["floor_holes"])
     head = f"Rips complex b0 = {b0}, b1 = {b1}, floor holes {holes}"
+    if not m["complete"]:
+        return f"{head} (the fence is not empty: no certificate)"
     if b0 == 1 and b1 == holes:
-        return f"{head}: no coverage hole"
+        if _covered(m) >= min_coverage:
+            return f"{head}: no coverage hole"
+        return (
+            f"{head}, but the fence closed on sides no wall bounds "
+            f"({100 * _covered(m):.1f} % covered): the certificate does not apply"
+        )
     why = []
     if b0 != 1:
         why.append(f"the network is in {b0} pieces" if b0 > 1 else "no robots")
     if b1 > holes:
-        why.append(f"{_plural(b1 - holes, 'possible coverage hole')}")
+        extra = b1 - holes
+        why.append(
+            f"{_plural(extra, 'possible coverage hole')} (cycles of the complex no triangles fill; "
+            f"{100 * _covered(m):.1f} % measured covered)"
+        )
     elif b1 < holes:
         why.append(f"{_plural(holes - b1, 'obstacle')} inside triangles or out of the network")
     return f"{head}: " + ", ".join(why)
@@ -72,7 +92,12 @@ def _event_clause(e: Mapping[str, Any]) -> str:
 
 
 def summary_line(
-    name: str, m: Mapping[str, Any], video: str | None = None, dispatch: Mapping[str, Any] | None = None
+    name: str,
+    m: Mapping[str, Any],
+    video: str | None = None,
+    dispatch: Mapping[str, Any] | None = None,
+    why_not: str | None = None,
+    min_coverage: float = DEFAULT_MIN_COVERAGE,
 ) -> str:
     """`<name>: <verdict>; robots ...; coverage ...; certificate; cycles, physics steps, wall time;
     events[; video]`.
@@ -86,7 +111,7 @@ def summary_line(
         f"coverage {m['coverage_fraction']:.4f}"
         + (f" ({m['coverage_reachable']:.4f} of the reachable)" if m.get("unreachable_area") else ""),
     ]
-    cert = certificate_clause(m)
+    cert = certificate_clause(m, min_coverage)
     if cert:
         parts.append(cert)
     parts.append(f"{m['steps']} cycles, {m['physics_steps']} physics steps, {m['wall_time_s']:.2f} s")
@@ -96,4 +121,6 @@ def summary_line(
         parts.append(f"dispatch {stopped}")
     if video:
         parts.append(f"video {video}")
+    if why_not and why_not != m["incomplete_reason"]:
+        parts.append(f"goal not reached: {why_not}")
     return "; ".join(parts)

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from swarmphys.cli.subcommand import BadInput, Subcommand
+from swarmphys.extras import require
 from swarmphys.scenario import DEFAULT_SCENARIO
 from swarmphys.sweeps.cluster import ClusterError
 from swarmphys.sweeps.grid import GridError, parse_set
@@ -53,6 +54,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _handler(a: argparse.Namespace) -> int:
+    require("sweep", "swarmphys sweep")
     from swarmphys.sweeps.runner import SweepError, sweep  # lazy: pandas and Dask load only here
 
     default = a.scenario is None

@@ -21,7 +21,8 @@ from swarmphys.cli.subcommand import BadInput, Subcommand
 from swarmphys.render import render_png
 from swarmphys.render.plan import fit_size
 from swarmphys.render.viewer import Viewer
-from swarmphys.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
+from swarmphys.scenario import Scenario, ScenarioError, bundled_scenarios
+from swarmphys.scenario.maps.source import load_any
 from swarmphys.snapshot import EdgeKind, Snapshot
 from swarmphys.world.physics import DT
 
@@ -112,7 +113,8 @@ def _floor(data: dict[str, Any], state: str, scenario: str | None) -> Scenario:
             state, "scenario", f"{name!r} is not a bundled scenario; give its file with --scenario"
         )
     robot = data["robot"]
-    return load_scenario(scenario or name, radius=robot["radius"], visibility=robot["visibility"])
+    # a ROS map YAML works here as in `swarmphys run MAP.yaml`
+    return load_any(scenario or name, radius=robot["radius"], visibility=robot["visibility"])
 
 
 def _arguments(p: argparse.ArgumentParser) -> None:

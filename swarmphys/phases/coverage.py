@@ -28,7 +28,8 @@ from swarmphys.analysis.assess import analyse
 from swarmphys.analysis.footprints import Footprints
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.drives import Controller
-from swarmphys.phases.deployment import Deployment
+from swarmphys.phases.budget import budget_for
+from swarmphys.phases.deployment import MIN_ROOM, Deployment
 from swarmphys.phases.episode import Episode, Stream, stream
 from swarmphys.phases.failures import Failures
 from swarmphys.phases.junction import Junction
@@ -38,6 +39,7 @@ from swarmphys.phases.removal import Removal
 from swarmphys.phases.results import STOPPED, CoverageResult, Robot
 from swarmphys.scenario.spec import Scenario
 from swarmphys.snapshot import Snapshot, StopRequested
+from swarmphys.world.physics import TouchEvent
 
 __all__ = ["CoveragePhase", "angle_tolerance", "assess", "cover"]
 
@@ -65,6 +67,8 @@ class CoveragePhase:
         every: int = 4,
         live_coverage: bool = False,
         footprints: bool = False,
+        stop: Callable[[], str | None] | None = None,
+        touch_log: list[TouchEvent] | None = None,
     ) -> None:
         cov = scn.coverage
         self.scn = scn
@@ -83,10 +87,13 @@ class CoveragePhase:
             second_chances=cov.second_chances and not disc.fast,
             screen=cov.screen_second_chances,
         )
-        self.episode = ep = Episode(scn, disc, self.planner, on_snapshot=on_snapshot, every=every)
+        self.episode = ep = Episode(
+            scn, disc, self.planner, on_snapshot=on_snapshot, every=every, stop=stop, touch_log=touch_log
+        )
         self.redundancy = RedundancyTracker(tol)
         self.timers = Timers()
         self.computing_log: list[int] = []  # robots that took part in the computation, per cycle
+        self.cycle_log: list[tuple[int, int]] = []  # (physics steps at its end, robots placed), per cycle
         self.placement_rounds = 0  # deployment steps that placed at least one robot
         self.live = LiveCoverage(ep, live_coverage)
         self.controller = Controller(ep.world, disc, scn.robot.visibility, hook=self._after_step)
@@ -128,42 +135,86 @@ class CoveragePhase:
         self.episode.after_step()
 
     def run(
-        self, progress: Callable[[int, int], None] | None = None, max_cycles: int | None = None
+        self,
+        progress: Callable[[int, int], None] | None = None,
+        max_cycles: int | None = None,
+        started: float | None = None,
     ) -> tuple[bool, str]:
-        """Algorithm 1's loop until the fence is empty or robots or cycles run out: remove a
-        useless robot first, check the whole graph every full_check_every cycles, deploy (one
-        expansion per base station), let a robot fail. Returns (complete, why not)."""
+        """Algorithm 1's loop until the fence is empty or the budget runs out: remove a useless
+        robot first, check the whole graph every full_check_every cycles, deploy (one expansion
+        per base station), let a robot fail. Returns (complete, why not)."""
         cov = self.scn.coverage
-        planner = self.planner
-        cycle_cap = max_cycles or 20 * cov.max_robots + 100
+        planner, ep = self.planner, self.episode
+        budget = budget_for(cov, metrics.bounds(self.scn)["bound_area"], max_cycles)
+        t_start = time.perf_counter() if started is None else started
+        stalled, closed = 0, len(planner.closed)
         while True:
             self.removal.remove_redundant()
-            t0 = time.perf_counter()
-            if planner.cycle and planner.cycle % cov.full_check_every == 0:
-                checks = planner.full_checks
-                planner.full_check()
-                if planner.full_checks > checks:
-                    self.episode.say("whole-graph check")
-            exps = planner.next_round(cov.parallel_bases)
-            if not exps and planner.full_check():  # the fence must be empty in the whole graph
-                exps = planner.next_round(cov.parallel_bases)
-            self.timers.planner += time.perf_counter() - t0
+            exps = self._next_round()
             if not exps:
-                stranded = planner.stranded()
-                if stranded:
-                    return False, f"network split: {stranded} open fence items no base station can reach"
-                return True, ""
-            if self.episode.deployed - len(self.episode.bases) >= cov.max_robots:
-                return False, f"max_robots ({cov.max_robots}) reached with the fence still open"
-            if planner.cycle > cycle_cap:
-                return False, f"cycle limit ({cycle_cap}) reached"
-            if self.deployment.round(exps):
+                return self._fence_empty()
+            why = budget.exceeded(
+                ep.deployed - len(ep.bases), planner.cycle, stalled, time.perf_counter() - t_start
+            )
+            if why is not None:
+                return False, why
+            placed = self.deployment.round(exps)
+            if placed:
                 self.placement_rounds += 1
                 self.failures.maybe_fail()
+            self.cycle_log.append((ep.world.steps, placed))
+            stalled = 0 if placed or len(planner.closed) > closed else stalled + 1
+            closed = len(planner.closed)
             self.computing_log.append(len(planner.computing))
             planner.computing.clear()
             if progress is not None:
-                progress(len(self.episode.robot_at), planner.open_items())
+                progress(len(ep.robot_at), planner.open_items())
+
+    def _next_round(self) -> list:
+        """The next deployment step's expansions, after the periodic whole-graph check; none
+        only when the fence is empty in the whole graph."""
+        cov, planner = self.scn.coverage, self.planner
+        t0 = time.perf_counter()
+        if planner.cycle and planner.cycle % cov.full_check_every == 0:
+            checks = planner.full_checks
+            planner.full_check()
+            if planner.full_checks > checks:
+                self.episode.say("whole-graph check")
+        exps = planner.next_round(cov.parallel_bases)
+        if not exps and planner.full_check():  # the fence must be empty in the whole graph
+            exps = planner.next_round(cov.parallel_bases)
+        self.timers.planner += time.perf_counter() - t0
+        return exps
+
+    def _fence_empty(self) -> tuple[bool, str]:
+        """Nothing is left to try: complete, unless items are stranded or a base station stands
+        alone. A robot with no neighbour has open sides all round (8.1.1's F0): when every drive
+        from it was given up, the fence is not empty but nothing can fill it."""
+        stranded = self.planner.stranded()
+        if stranded:
+            return False, f"network split: {stranded} open fence items no base station can reach"
+        lone = [s for s in sorted(self.episode.bases) if not self.planner.neighbours(s)]
+        if lone:
+            return False, self._why_alone(len(lone))
+        return True, ""
+
+    def _why_alone(self, lone: int) -> str:
+        """Why base stations were left without a neighbour, from how their drives ended."""
+        r, rv = self.scn.robot.radius, self.scn.robot.visibility
+        head = "a base station has" if lone == 1 else f"{lone} base stations have"
+        why = self.deployment.rejections
+        room = max(4.0 * r, MIN_ROOM * rv)
+        if self.episode.dead:
+            return (
+                f"{head} no neighbour left: {len(self.episode.dead)} robots failed and their "
+                "bodies block the way"
+            )
+        if why and all(not has_room for _, has_room in why):
+            return (
+                f"{head} no neighbour: no robot finds room beside it (a robot of radius {r:g} "
+                f"needs {room:g} m of travel, its sight r_v is {rv:g})"
+            )
+        return f"{head} no neighbour: every drive from it was given up"
 
     def finish(self, complete: bool) -> None:
         """Algorithm 1's last loop: the rest of the useless robots, one at a time, each re-checked
@@ -184,11 +235,14 @@ def cover(
     progress: Callable[[int, int], None] | None = None,
     max_cycles: int | None = None,
     footprints: bool = False,
+    stop: Callable[[], str | None] | None = None,
+    touch_log: list[TouchEvent] | None = None,
 ) -> tuple[CoverageResult, Episode]:
     """The coverage phase on a validated scenario until the fence is empty or robots/time run
     out: its result and the episode it leaves (for the dispatch phase). `footprints` measures
     how close the expansions of the steps of several base stations came (`drive_gap_min`,
-    `push_gap_min`; slower)."""
+    `push_gap_min`; slower). `stop` is asked every physics step for a reason to end now (Ctrl-C);
+    `touch_log` receives every touch event of the run."""
     t_start = time.perf_counter()
     phase = CoveragePhase(
         scn,
@@ -197,13 +251,15 @@ def cover(
         every=every,
         live_coverage=on_snapshot is not None,
         footprints=footprints,
+        stop=stop,
+        touch_log=touch_log,
     )
     try:
-        complete, reason = phase.run(progress, max_cycles)
+        complete, reason = phase.run(progress, max_cycles, t_start)
         phase.finish(complete)
-    except StopRequested:  # the live window's q: end here, outputs written as for any end
+    except StopRequested as stop:  # the live window's q or Ctrl-C: outputs written as for any end
         phase.episode.recall_in_flight()
-        complete, reason = False, STOPPED
+        complete, reason = False, str(stop) or STOPPED
     return assess(phase, complete, reason, time.perf_counter() - t_start), phase.episode
 
 
@@ -251,7 +307,15 @@ def assess(phase: CoveragePhase, complete: bool, reason: str, wall: float) -> Co
     m.update(final.metrics())
     caption = "complete" if complete else f"incomplete: {reason}"
     shot = replace(ep.snapshot(caption), unreached=tuple(r.rings for r in final.unreached))
-    return CoverageResult(scn, robots + dead, tuple(sorted(g.edges())), m, scn.coverage.seed, shot)
+    return CoverageResult(
+        scn,
+        robots + dead,
+        tuple(sorted(g.edges())),
+        m,
+        scn.coverage.seed,
+        shot,
+        cycles=tuple(phase.cycle_log),
+    )
 
 
 def _metrics(

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import Counter
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -67,6 +68,8 @@ class Deployment:
         self.footprints = footprints
         self.shared_steps = 0  # steps in which two or more base stations deployed
         self.rejected = 0
+        # why drives were rejected, as the drivers' sensors told it: (status, room) -> count
+        self.rejections: Counter[tuple[str, bool]] = Counter()
         self.retracted = 0  # accepted drives of a step whose push could not run (several bases)
         self._tracing: Footprints | None = None  # set while a step of several expansions runs
 
@@ -214,6 +217,7 @@ class Deployment:
         if not accepted:
             self.planner.reject(exp.item, outcome)
             self.rejected += 1
+            self.rejections[(str(status), outcome.room)] += 1
             if self._go_back(driver, driver_slot, from_base, res.path, stay=bool(exp.follow)):
                 self.timers.physics += time.perf_counter() - t0
                 ep.moving = set()

@@ -258,6 +258,7 @@ class Dispatcher:
                 if not d.link_lost and not self._sees(r, leader):
                     d.link_lost = True
                 self._check_done(d, w.time - t0, dt)
+            self.episode.check_stop()
             if self.on_snapshot is not None and steps % self.every == 0:
                 self._emit(
                     replace(

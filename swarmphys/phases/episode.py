@@ -16,8 +16,8 @@ import numpy as np
 
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.scenario.spec import Scenario
-from swarmphys.snapshot import Snapshot
-from swarmphys.world.physics import World
+from swarmphys.snapshot import Snapshot, StopRequested
+from swarmphys.world.physics import TouchEvent, World
 from swarmphys.world.sensing import Camera
 
 __all__ = ["Episode", "Network", "Stream", "stream"]
@@ -64,6 +64,8 @@ class Episode:
         *,
         on_snapshot: Callable[[Snapshot], None] | None = None,
         every: int = 4,
+        stop: Callable[[], str | None] | None = None,
+        touch_log: list[TouchEvent] | None = None,
     ) -> None:
         cov = scn.coverage
         self.scn = scn
@@ -71,11 +73,13 @@ class Episode:
         self.network = network
         self.rng = np.random.default_rng(cov.seed)  # the headings new robots start with
         self.world = World(scn.walls(), scn.robot.radius, touch_sensors=cov.touch_sensors)
+        self.world.touch_log = touch_log  # every touch event of the run goes here too, when given
         self.camera = Camera(
             self.world, scn.robot.visibility, cov.bearing_noise, stream(cov.seed, Stream.BEARING)
         )
         self.on_snapshot = on_snapshot
         self.every = max(1, int(every))
+        self.stop = stop  # asked every physics step: a reason to end the run now (Ctrl-C), or None
         self.robot_at: dict[int, int] = {}  # slot -> robot id
         self.slot_of: dict[int, int] = {}  # robot id -> slot
         self.slot_pos: dict[int, Point] = {}  # slot -> where its robot ended
@@ -149,8 +153,16 @@ class Episode:
         """The coverage fraction the frames show from now on."""
         self._coverage_now = fraction
 
+    def check_stop(self) -> None:
+        """Raise StopRequested(reason) when the run was asked to end (Ctrl-C between two steps)."""
+        why = self.stop() if self.stop is not None else None
+        if why:
+            raise StopRequested(why)
+
     def after_step(self) -> None:
-        """The hook of every physics step: a frame to the sink every `every` steps."""
+        """The hook of every physics step: a frame to the sink every `every` steps, and the
+        check whether the run was asked to end."""
+        self.check_stop()
         if self.on_snapshot is not None and self.world.steps % self.every == 0:
             self.on_snapshot(self.snapshot())
 

@@ -11,6 +11,7 @@ from swarmphys.phases.dispatch import Dispatcher
 from swarmphys.phases.results import STOPPED, CoverageResult
 from swarmphys.scenario.spec import Scenario
 from swarmphys.snapshot import Snapshot, StopRequested
+from swarmphys.world.physics import TouchEvent
 
 __all__ = ["run_coverage", "run_scenario"]
 
@@ -24,6 +25,8 @@ def run_scenario(
     progress: Callable[[int, int], None] | None = None,
     max_cycles: int | None = None,
     footprints: bool = False,
+    stop: Callable[[], str | None] | None = None,
+    touch_log: list[TouchEvent] | None = None,
 ) -> CoverageResult:
     """Both phases on a validated scenario: coverage until the fence is empty or robots/time
     run out, then each event of the scenario (none: coverage alone). `footprints` measures how
@@ -36,14 +39,16 @@ def run_scenario(
         progress=progress,
         max_cycles=max_cycles,
         footprints=footprints,
+        stop=stop,
+        touch_log=touch_log,
     )
-    if not scn.events:
+    if not scn.events or result.stopped:
         return result
     phase = Dispatcher(episode, result.edges, on_snapshot=on_snapshot, every=every)
     try:
         part = phase.run(scn.events)
-    except StopRequested:  # q in the live window: the events handled so far, and why no more
-        part = {"events": phase.entries, "stopped": STOPPED}
+    except StopRequested as why:  # q or Ctrl-C: the events handled so far, and why no more
+        part = {"events": phase.entries, "stopped": str(why) or STOPPED}
     return replace(result, dispatch=part, last=phase.final_snapshot())
 
 
@@ -57,6 +62,8 @@ def run_coverage(
     max_cycles: int | None = None,
     dispatch: bool = True,
     footprints: bool = False,
+    stop: Callable[[], str | None] | None = None,
+    touch_log: list[TouchEvent] | None = None,
 ) -> CoverageResult:
     """The package's entry point by its long-standing name: :func:`run_scenario` (coverage,
     then the events), or the coverage phase alone when `dispatch` is off."""
@@ -69,6 +76,8 @@ def run_coverage(
             progress=progress,
             max_cycles=max_cycles,
             footprints=footprints,
+            stop=stop,
+            touch_log=touch_log,
         )
     result, _ = cover(
         scn,
@@ -78,5 +87,7 @@ def run_coverage(
         progress=progress,
         max_cycles=max_cycles,
         footprints=footprints,
+        stop=stop,
+        touch_log=touch_log,
     )
     return result

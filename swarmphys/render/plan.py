@@ -9,6 +9,7 @@ so one function (:func:`frame_plan`) decides the stride for every phase of a run
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -24,6 +25,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "DEFAULT_DURATION",
+    "FAST_FORWARD",
     "HOLD_SECONDS",
     "FramePlan",
     "clock_speedup",
@@ -31,9 +33,11 @@ __all__ = [
     "fit_size",
     "frame_plan",
     "hold_frames",
+    "idle_ranges",
 ]
 
 DEFAULT_DURATION = 60.0  # seconds of video for the run itself
+FAST_FORWARD = 8  # of the frames of a cycle that placed no robot, a video keeps one in this many
 HOLD_SECONDS = 2.0  # the final frame is held this long at the end of a video
 ROBOT_PIXELS = 2.0  # a robot's radius in pixels that the default frame size aims at
 MIN_BOX = (960, 720)  # the default size is at least this (small floors) ...
@@ -61,6 +65,18 @@ class FramePlan:
     hold: int
     fps: float
     speedup: float  # simulated seconds per second of video ("x40" in the caption)
+    # coverage steps (lo, hi] of cycles that placed no robot: their frames pass `fast` times faster
+    idle: tuple[tuple[int, int], ...] = ()
+    fast: int = 1
+
+    def hurried(self, step: int) -> bool:
+        """Does coverage step `step` lie in a cycle that placed no robot?"""
+        k = bisect.bisect_left(self.idle, (step, step)) - 1
+        return any(lo < step <= hi for lo, hi in self.idle[max(0, k) : k + 2])
+
+    def keeps(self, step: int) -> bool:
+        """Is the coverage frame of `step` (a multiple of the stride) in the video?"""
+        return self.fast <= 1 or not self.hurried(step) or step % (self.stride * self.fast) == 0
 
     @property
     def seconds(self) -> float:
@@ -75,6 +91,8 @@ def frame_plan(
     duration: float = DEFAULT_DURATION,
     every: int | None = None,
     stills: int = 0,
+    idle: Sequence[tuple[int, int]] = (),
+    fast: int = FAST_FORWARD,
 ) -> FramePlan:
     """The stride that makes the phases (physics steps of coverage, of each dispatch drive, ...)
     last about ``duration`` seconds of video at ``fps``; ``every`` (a fixed stride) wins.
@@ -85,12 +103,17 @@ def frame_plan(
     is nearest ``duration * fps`` (frames fall as the stride grows, so it is the largest stride
     that reaches the target or the one after it). It is at least 1: a run shorter than
     ``duration`` at one frame per step gives a shorter video rather than a slow-motion one.
+
+    ``idle`` are the coverage steps (lo, hi] of cycles that placed no robot: the video keeps one
+    in ``fast`` of their frames, so that its time goes to robots moving into place.
     """
     steps = [int(p) for p in phase_steps]
     total = sum(steps)
+    ranges = _merged(idle) if fast > 1 else ()
 
     def frames(k: int) -> int:
-        return sum(p // k for p in steps) + stills
+        hurried = sum(hi // k - lo // k - (hi // (k * fast) - lo // (k * fast)) for lo, hi in ranges)
+        return sum(p // k for p in steps) + stills - hurried
 
     if every is None:
         target = max(1.0, duration * fps)
@@ -107,7 +130,37 @@ def frame_plan(
         stride = min((lo, lo + 1), key=lambda k: (abs(frames(k) - target), k))
     else:
         stride = max(1, int(every))
-    return FramePlan(total, stride, frames(stride), hold_frames(fps), float(fps), clock_speedup(stride, fps))
+    return FramePlan(
+        total,
+        stride,
+        frames(stride),
+        hold_frames(fps),
+        float(fps),
+        clock_speedup(stride, fps),
+        ranges,
+        fast if ranges else 1,
+    )
+
+
+def _merged(idle: Sequence[tuple[int, int]]) -> tuple[tuple[int, int], ...]:
+    """Step ranges (lo, hi] sorted, with touching or overlapping ones joined."""
+    out: list[tuple[int, int]] = []
+    for lo, hi in sorted((int(a), int(b)) for a, b in idle if b > a):
+        if out and lo <= out[-1][1]:
+            out[-1] = (out[-1][0], max(out[-1][1], hi))
+        else:
+            out.append((lo, hi))
+    return tuple(out)
+
+
+def idle_ranges(cycles: Sequence[tuple[int, int]]) -> tuple[tuple[int, int], ...]:
+    """The steps (lo, hi] of the cycles that placed no robot, from (end step, placed) per cycle."""
+    out, lo = [], 0
+    for end, placed in cycles:
+        if not placed and end > lo:
+            out.append((lo, end))
+        lo = end
+    return _merged(out)
 
 
 def _extent(scn: Scenario) -> tuple[float, float]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -10,6 +11,7 @@ from swarmphys.render.draw import FrameRenderer
 from swarmphys.render.video import open_writer
 
 if TYPE_CHECKING:  # pragma: no cover
+    from swarmphys.render.plan import FramePlan
     from swarmphys.scenario.spec import Scenario
     from swarmphys.snapshot import Snapshot
 
@@ -29,14 +31,22 @@ class Recorder:
         fps: float = 30.0,
         size: tuple[int, int] = (960, 720),
         speedup: float | None = None,
+        plan: FramePlan | None = None,
     ) -> None:
         self.renderer = FrameRenderer(scn, size=size, speedup=speedup)
+        self.plan = plan  # with idle cycles: their frames pass plan.fast times faster
         self.writer = open_writer(path, fps=fps, size=self.renderer.size)
         self.path = Path(path)
         self.last: Snapshot | None = None
 
     def __call__(self, snapshot: Snapshot) -> None:
         self.last = snapshot
+        plan = self.plan
+        if plan is not None and plan.fast > 1 and snapshot.dispatch is None and plan.hurried(snapshot.step):
+            if not plan.keeps(snapshot.step):
+                return
+            note = f"fast-forward x{plan.fast}: no robot placed in this cycle"
+            snapshot = replace(snapshot, caption=f"{snapshot.caption}   {note}" if snapshot.caption else note)
         self.writer.add(self.renderer.render(snapshot))
 
     def finish(self, final: Snapshot | None = None, hold: int = 0) -> Path:

@@ -56,6 +56,11 @@ def _to_rgb_array(frame: Any) -> np.ndarray:
     return np.ascontiguousarray(a[:, :, :3])
 
 
+def rgb_array(frame: Any) -> np.ndarray:
+    """A frame (pygame Surface or array) as an (H, W, 3) uint8 array."""
+    return _to_rgb_array(frame)
+
+
 def _resize_rgb(a: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     from PIL import Image
 

@@ -63,7 +63,13 @@ class RobotSpec:
 class CoverageParams:
     rules: Rules = "swarmphys"  # "swarmphys" (improved, default) or "thesis"
     seed: int = 1
-    max_robots: int = 5000
+    # Budgets: every run ends. Unset, each follows the floor (phases/budget.py): robots 10 times
+    # the area bound (at least 100), cycles 20 per robot, wall time generous for the floor's size.
+    max_robots: int | None = None
+    max_cycles: int | None = None
+    max_wall_s: float | None = None  # wall-clock seconds of the coverage phase
+    # cycles in a row in which no robot is placed and no fence item closes (unset: 4 x max_robots)
+    stall_cycles: int | None = None
     p_rim: float = 0.8  # 8.1.3
     p_failure: float = 0.0  # 8.1.4
     placement_noise: float = 0.0  # r_p (8.2)
@@ -193,7 +199,11 @@ def _check_robot(file: str, robot: RobotSpec) -> None:
 def _check_coverage(file: str, cov: CoverageParams) -> None:
     one_of(file, "coverage.rules", cov.rules, RULES)
     integer(file, "coverage.seed", cov.seed, 0)
-    integer(file, "coverage.max_robots", cov.max_robots, 1)
+    for key in ("max_robots", "max_cycles", "stall_cycles"):
+        if getattr(cov, key) is not None:
+            integer(file, f"coverage.{key}", getattr(cov, key), 1)
+    if cov.max_wall_s is not None:
+        in_range(file, "coverage.max_wall_s", cov.max_wall_s, 0.0, open_lo=True)
     in_range(file, "coverage.p_rim", cov.p_rim, 0.0, 1.0)
     in_range(file, "coverage.p_failure", cov.p_failure, 0.0, 1.0)
     in_range(file, "coverage.placement_noise", cov.placement_noise, 0.0)

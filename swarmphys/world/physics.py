@@ -89,6 +89,8 @@ class World:
         self._ends = [(s.a.x, s.a.y, s.b.x, s.b.y) for s in self._wall_shapes]
         self._bodies: dict[int, pymunk.Body] = {}
         self._touches: list[TouchEvent] = []
+        # every touch event of the run, kept when a caller asks for the record (trajectories)
+        self.touch_log: list[TouchEvent] | None = None
         self._pressed: dict[int, TouchEvent] = {}
         space.on_collision(ROBOT, WALL, begin=self._on_robot_wall)
         space.on_collision(ROBOT, ROBOT, begin=self._on_robot_robot)
@@ -261,7 +263,10 @@ class World:
         return TouchEvent(self.time, rid, sensor, "robot", other.robot_id)
 
     def _touch(self, shape: pymunk.Shape, normal: pymunk.Vec2d, other: pymunk.Shape) -> None:
-        self._touches.append(self._event(shape.robot_id, _body(shape), normal.x, normal.y, other))
+        ev = self._event(shape.robot_id, _body(shape), normal.x, normal.y, other)
+        self._touches.append(ev)
+        if self.touch_log is not None:
+            self.touch_log.append(ev)
 
     def _on_robot_wall(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         robot, wall = arbiter.shapes

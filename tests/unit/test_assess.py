@@ -229,11 +229,19 @@ def test_summary_says_what_was_missed() -> None:
     assert verdict(_m()) == "complete"
     assert verdict(_m(complete=False, incomplete_reason="max_robots (3) reached")).startswith("INCOMPLETE")
     line = summary_line("x", _m(unreached=sealed, unreachable_area=9.0, betti=[1, 2], floor_holes=2))
-    assert "complete (9.0 m^2 unreachable)" in line and "no coverage hole" in line
+    assert "complete (9.0 m^2 unreachable)" in line and "no coverage hole" not in line  # 43.5 %
+    full = _m(unreached=sealed, unreachable_area=9.0, betti=[1, 2], floor_holes=2, coverage_reachable=1.0)
+    assert "no coverage hole" in summary_line("x", full)
 
 
 def test_certificate_clause() -> None:
-    assert certificate_clause(_m(betti=[1, 2], floor_holes=2)).endswith("no coverage hole")
+    """Mistake caught: the certificate claimed where it does not hold (43.5 % measured covered,
+    or a fence that is not empty)."""
+    covered = {"coverage_fraction": 1.0, "coverage_reachable": 1.0}
+    assert certificate_clause(_m(betti=[1, 2], floor_holes=2, **covered)).endswith("no coverage hole")
+    assert certificate_clause(_m(betti=[1, 2], floor_holes=2)).endswith("the certificate does not apply")
+    open_fence = _m(betti=[1, 0], floor_holes=0, complete=False, **covered)
+    assert certificate_clause(open_fence).endswith("(the fence is not empty: no certificate)")
     assert "1 possible coverage hole" in certificate_clause(_m(betti=[1, 3], floor_holes=2))
     assert "in 2 pieces" in certificate_clause(_m(betti=[2, 0], floor_holes=0))
     assert certificate_clause(_m()) is None

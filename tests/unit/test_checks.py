@@ -133,7 +133,7 @@ def test_test_command_fails_on_a_broken_file(
     """scripts/test.sh, copied beside a tiny package, stops at the stage that finds the mistake
     and never reaches pytest; on a clean package it runs pytest."""
     venv = ROOT / ".venv"
-    stamp = venv / ".swarmphys-installed"
+    stamp = venv / ".swarmphys-installed-test-dev"  # the stamp of the extras scripts/test.sh installs
     assert stamp.is_file(), "run the suite through scripts/test.sh (it sets up .venv)"
     proj = _project(tmp_path, {"clean": CLEAN, **broken})
     # the copied pyproject must not look newer than the install stamp, or setup.sh would reinstall
@@ -141,7 +141,7 @@ def test_test_command_fails_on_a_broken_file(
     os.utime(proj / "pyproject.toml", (t, t))
     shutil.copytree(ROOT / "scripts", proj / "scripts")
     (proj / ".venv").symlink_to(venv)
-    for folder in ("benchmarks", "render"):
+    for folder in ("benchmarks",):
         (proj / folder).mkdir()
     (proj / "tests").mkdir()
     (proj / "tests" / "test_ok.py").write_text(

@@ -18,7 +18,7 @@ from PIL import Image
 from shapely import affinity
 from shapely.geometry import Point, Polygon, box
 
-from swarmphys import import_map, load_map, load_scenario
+from swarmphys import import_map, load_map, load_scenario, run_coverage
 from swarmphys.analysis.metrics import free_space
 from swarmphys.cli.app import main
 from swarmphys.scenario import ScenarioError, bundled_scenarios
@@ -289,3 +289,17 @@ def test_the_same_map_gives_the_same_file(tmp_path: Path) -> None:
     y = write_map(tmp_path, corridor_image(8, seed=3), resolution=0.05)
     texts = {scenario_toml(load_map(y, radius=0.1, visibility=1.0)) for _ in range(3)}
     assert len(texts) == 1
+
+
+def test_view_takes_a_map_yaml_as_run_does(tmp_path: Path) -> None:
+    """Mistake caught: `swarmphys view STATE --scenario MAP.yaml` refused as bad TOML while
+    `swarmphys run MAP.yaml` works."""
+    from swarmphys.scenario.maps.source import load_any
+    from swarmphys.state import write_state
+
+    y = write_map(tmp_path, room_image())
+    state = tmp_path / "s.json"
+    write_state(run_coverage(load_any(y, radius=0.05, visibility=1.0, max_robots=8)), state)
+    png = tmp_path / "s.png"
+    assert main(["view", str(state), "--scenario", str(y), "--png", str(png)]) == 0
+    assert png.stat().st_size > 0

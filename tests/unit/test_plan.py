@@ -114,11 +114,13 @@ def test_video_lasts_the_duration_and_the_state_is_the_same(tmp_path: Path) -> N
     planned = swarmphys.run(
         "rect-25x20", video=tmp_path / "a.mp4", state=tmp_path / "a.json", fps=fps, duration=seconds
     )
-    steps = planned.metrics["physics_steps"]
-    stride = frame_plan([steps], fps=fps, duration=seconds).stride
+    from swarmphys.api import plan_frames
+
+    plan = plan_frames(load_scenario("rect-25x20"), fps=fps, duration=seconds)
+    assert plan.steps == planned.metrics["physics_steps"]
     frames, secs = imageio_ffmpeg.count_frames_and_secs(str(tmp_path / "a.mp4"))
-    assert frames == steps // stride + 20  # 20: the final frame held 2 s at 10 frames/s
-    assert abs(steps // stride / fps - seconds) <= 0.1  # 1822 steps: a frame every 45 -> 40 frames
+    assert frames == plan.frames + 20  # 20: the final frame held 2 s at 10 frames/s
+    assert abs(plan.frames / fps - seconds) <= 0.15  # cycles that place nothing pass 8 x faster
     assert secs == pytest.approx(frames / fps, abs=0.2)
     swarmphys.run("rect-25x20", video=tmp_path / "b.mp4", state=tmp_path / "b.json", every=97, fps=fps)
     swarmphys.run("rect-25x20", state=tmp_path / "c.json")
@@ -155,7 +157,8 @@ def test_the_dispatch_phase_is_counted_in_the_plan(tmp_path: Path) -> None:
     steps = count_steps(scn)
     assert len(steps) == 2 and steps[1] > 0  # coverage, then one drive
     plan = plan_frames(scn, fps=10, duration=4)
-    assert plan.frames == steps[0] // plan.stride + steps[1] // plan.stride + 1
+    assert plan.frames == frame_plan(steps, fps=10, every=plan.stride, stills=1, idle=plan.idle).frames
+    assert plan.frames < steps[0] // plan.stride + steps[1] // plan.stride + 1  # idle cycles hurry
     result = swarmphys.run(scn, video=tmp_path / "e.mp4", fps=10, duration=4)
     assert result.dispatch["events"][0]["status"] == "dispatched"
     frames, _ = imageio_ffmpeg.count_frames_and_secs(str(tmp_path / "e.mp4"))

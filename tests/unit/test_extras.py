@@ -1,0 +1,41 @@
+"""A command whose extra is missing says in one line which extra to install, and exits 2."""
+
+from __future__ import annotations
+
+import pytest
+
+from swarmphys import extras
+from swarmphys.cli import main
+
+
+@pytest.fixture
+def no_sweep_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(extras.EXTRAS, "sweep", ("a_module_that_is_not_installed",))
+    monkeypatch.setitem(extras.EXTRAS, "maps", ("another_module_that_is_not_installed",))
+
+
+def test_require_names_the_extra(no_sweep_extra: None) -> None:
+    """Mistake caught: a missing optional dependency reported as a bare ImportError traceback."""
+    with pytest.raises(extras.MissingExtra, match=r"pip install 'swarmphys\[sweep\]'"):
+        extras.require("sweep", "swarmphys sweep")
+
+
+@pytest.mark.parametrize(
+    "argv, extra",
+    [
+        (["sweep", "--set", "radius=0.2,0.3", "--out", "out"], "sweep"),
+        (["import-map", "no-such-map.yaml"], "maps"),
+    ],
+)
+def test_the_cli_says_which_extra_in_one_line(no_sweep_extra: None, capsys, argv, extra) -> None:
+    """Mistake caught: `swarmphys sweep` without pandas/Dask failing with an internal error (3)."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"swarmphys[{extra}]" in err
+
+
+def test_installed_extras_pass() -> None:
+    """Mistake caught: `require` refusing an extra whose modules are all there (the test extra
+    installs sweep and maps)."""
+    extras.require("sweep", "x")
+    extras.require("maps", "x")
