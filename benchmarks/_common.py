@@ -1,4 +1,4 @@
-"""Helpers the issue 5 benchmarks share: run scenarios in a small process pool (niced, for
+"""Helpers the benchmarks share: run scenarios in a small process pool (niced, for
 2 shared cores) and print Markdown tables."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Coverage where a probe that hits a wall is not the end of the floor (issue 8): corridors
+"""Coverage where a probe that hits a wall is not the end of the floor: corridors
 narrower than r_v, a T-junction with a room behind a door, a small office, and three random
 families (furnished rooms with pillars near walls and corners, rooms with acute spikes, and the
 pillared rooms of tests/runs/test_run.py's property test). Prints Markdown tables.

@@ -3,7 +3,7 @@ survive the tests. Prints Markdown tables; progress goes to stderr.
 
     .venv/bin/python benchmarks/mutation.py                       # mutmut, settings [tool.mutmut]
     .venv/bin/python benchmarks/mutation.py --tests-from b76f82d  # the same, tests of a commit
-    .venv/bin/python benchmarks/mutation.py --known               # issue 10's six named mutants
+    .venv/bin/python benchmarks/mutation.py --known               # the six named mutants
     .venv/bin/python benchmarks/mutation.py --known --only press,margin --all tests/runs/test_run.py
 
 Everything runs on a temporary copy of the repository (the working tree's files; tests/ from
@@ -223,7 +223,7 @@ def main() -> int:
     ap.add_argument("--max-children", type=int, default=1, help="mutmut worker processes (default 1)")
     ap.add_argument("--survivors", type=Path, help="write the names of surviving mutmut mutants here")
     ap.add_argument("--workdir", type=Path, help="copy (or resume) in this folder and keep it")
-    ap.add_argument("--known", action="store_true", help="issue 10's named mutants instead of mutmut's")
+    ap.add_argument("--known", action="store_true", help="the named mutants instead of mutmut's")
     ap.add_argument("--only", help="--known: comma-separated names: " + ",".join(m.name for m in MUTANTS))
     ap.add_argument("--all", action="store_true", help="--known: run every test, list every failing one")
     ap.add_argument("pytest_args", nargs="*", help="--known: passed on to pytest (e.g. a test file)")

@@ -6,8 +6,8 @@ under both rule sets. Prints a Markdown table.
 
 The bundled real-building maps are left out unless --real-maps is given (benchmarks/real_maps.py
 measures them, with cycle limits). --set overrides a [coverage] key for every run (a TOML value),
-e.g. `--set p_rim=0 --set parallel_bases=false` runs with the issue 5 features that are on by
-default switched off.
+e.g. `--set p_rim=0 --set parallel_bases=false` runs with redundancy removal and parallel bases
+(on by default) switched off.
 """
 
 from __future__ import annotations

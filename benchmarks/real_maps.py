@@ -1,4 +1,4 @@
-"""Coverage of the real ROS maps of ../shared/real-maps (issue 8): every map imported with the R
+"""Coverage of the real ROS maps of the shared real-maps folder: every map imported with the R
 and r_v chosen for it (each needs roughly 50-1500 robots; corridors are wider than 3 robot
 diameters), run under both rule sets. Prints a Markdown table; progress goes to stderr.
 

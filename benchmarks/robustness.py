@@ -1,4 +1,4 @@
-"""Robustness of coverage to robot failures, placement noise and bearing noise (8.2, issue 5):
+"""Robustness of coverage to robot failures, placement noise and bearing noise (8.2):
 the 25 x 20 room of Fig. 8.7 (r_v = 5, phi = 0.5), one factor at a time, 5 seeds each, both rule
 sets. Prints a Markdown table and writes benchmarks/robustness.png.
 
@@ -23,7 +23,7 @@ FACTORS = {
 BEYOND = {  # --beyond: where it breaks (runs capped at 300 robots emitted)
     "p_failure": [0.5, 0.67],
     "placement_noise / r_v": [0.2, 0.3],
-    "bearing_noise (deg)": [10.0, 20.0],
+    "bearing_noise (deg)": [7.0, 8.0, 9.0, 10.0, 15.0, 20.0],
 }
 BEYOND_MAX_ROBOTS = 300
 BEYOND_MAX_CYCLES = 600  # the default room needs 60-170 cycles; a run past 600 has broken down

@@ -3,7 +3,7 @@
 For each floor, in one run:
 
 - **headless**: the run without frames (`swarmphys.run(scn)`);
-- **before**: the video as `swarmphys run` wrote it before issue 9: a frame every 4 physics
+- **before**: the video as `swarmphys run` wrote it with a fixed stride: a frame every 4 physics
   steps at 960 x 720, the final frame held 1 s (a Recorder fed by `run_coverage(every=4)`),
   and the caption's coverage computed as it was then, over the whole floor after every placed
   robot (every 25th from 500 robots on); today a CoverageTracker adds each robot's disc;
@@ -72,8 +72,8 @@ def video_facts(path: Path) -> tuple[int, float, float]:
 
 
 def old_caption_coverage(scn: Scenario, last: list[Snapshot]):
-    """A progress callback that spends what the caption's coverage cost before issue 9: the
-    whole floor's coverage_fraction (grid r_v / 8) whenever a robot was placed, every 25th
+    """A progress callback that spends what the caption's coverage cost when it was recomputed:
+    the whole floor's coverage_fraction (grid r_v / 8) whenever a robot was placed, every 25th
     robot from 500 on (its value is not used: the caption shows the tracker's)."""
     placed = [0]
 

@@ -150,7 +150,8 @@ def run(
         progress = _counting(progress, recorder)
 
     def go(extra: Callable[[Snapshot], None] | None = None) -> CoverageResult:
-        fan = [*sinks, extra] if extra is not None else sinks
+        # the recorders first: a frame on which the user's sink stops the run is still recorded
+        fan = [extra, *sinks] if extra is not None else sinks
         return run_scenario(
             scn,
             on_snapshot=_fan_out(fan),

@@ -1,5 +1,5 @@
 """What a finished network achieved, on ground truth: the uncovered regions of free space
-(issue 8, "say what was missed"), the area no robot could reach (9.3), the Voronoi hexagonality
+(saying what was missed), the area no robot could reach (9.3), the Voronoi hexagonality
 (7.3.1) and the Betti numbers of the Rips complex against the floor's holes (a coverage
 certificate without a map). Computed once per run, from true positions and the floor plan.
 """

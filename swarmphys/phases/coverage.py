@@ -43,6 +43,11 @@ from swarmphys.world.physics import TouchEvent
 
 __all__ = ["CoveragePhase", "angle_tolerance", "assess", "cover"]
 
+# A run stops once its fence holds more than GROWTH_PER_SLOT open items per robot (with at least
+# GROWTH_MIN_SLOTS robots): the fence grows faster than robots fill it, and would grow without
+# bound (the noise-free bundled floors stay below 1.6 items per robot after 20 robots).
+GROWTH_PER_SLOT = 3.0
+GROWTH_MIN_SLOTS = 20
 # A drive's physics steps do not grow as R shrinks: a body moves at least r_v / 60 per step
 # (below every shipped floor's 0.8 R, so their runs are unchanged).
 _MIN_TRAVEL = 1.0 / 60.0
@@ -167,8 +172,11 @@ class CoveragePhase:
             closed = len(planner.closed)
             self.computing_log.append(len(planner.computing))
             planner.computing.clear()
+            slots, fence = len(ep.robot_at), planner.open_items()
             if progress is not None:
-                progress(len(ep.robot_at), planner.open_items())
+                progress(slots, fence)
+            if slots >= GROWTH_MIN_SLOTS and fence > GROWTH_PER_SLOT * slots:
+                return False, self._why_growing(slots, fence)
 
     def _next_round(self) -> list:
         """The next deployment step's expansions, after the periodic whole-graph check; none
@@ -197,6 +205,19 @@ class CoveragePhase:
         if lone:
             return False, self._why_alone(len(lone))
         return True, ""
+
+    def _why_growing(self, slots: int, fence: int) -> str:
+        """The fence outgrows the network: each robot placed opens more sides than it closes."""
+        head = f"the fence grows without bound ({fence} open items for {slots} robots)"
+        sigma = self.scn.coverage.bearing_noise
+        if sigma <= 0.0:
+            return head
+        tol = angle_tolerance(sigma)
+        return (
+            f"{head}: bearing noise of {math.degrees(sigma):.1f} deg makes the fence test flicker "
+            f"(angles within {math.degrees(tol):.0f} deg of a line count as degenerate, and each "
+            "new reading re-decides covered sides), so robots are placed where robots already are"
+        )
 
     def _why_alone(self, lone: int) -> str:
         """Why base stations were left without a neighbour, from how their drives ended."""

@@ -1,4 +1,4 @@
-"""Synthetic floors of the kind real buildings are made of (issue 8): corridors, T-junctions,
+"""Synthetic floors of the kind real buildings are made of: corridors, T-junctions,
 rooms behind doors, furnished rooms with pillars near walls and corners, rooms with acute
 spikes, and a small office. Each builder returns a validated `Scenario`; the random ones draw
 everything from `np.random.default_rng([seed, stream])`, so a seed names a floor.
@@ -72,7 +72,7 @@ def _scenario(
 
 
 def single_file_robots(length: float, visibility: float, margin: float = 0.97) -> int:
-    """Robots a single file needs along a corridor of `length` (issue 8): one every
+    """Robots a single file needs along a corridor of `length`: one every
     margin * r_v, plus the base station robot."""
     return math.ceil(length / (margin * visibility)) + 1
 

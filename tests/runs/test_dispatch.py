@@ -160,9 +160,9 @@ def test_an_event_no_robot_senses_ends_with_a_clear_summary(tmp_path: Path, caps
     state = tmp_path / "s.json"
     # lambda = 50 with the default threshold: R_E = 0.6, and no robot stands within 0.6 of a corner
     code = main(["run", "--no-video", "--event", "0.4,0.4,50", "--state", str(state)])
-    err = capsys.readouterr().err
+    out, err = capsys.readouterr()
     assert code == 1 and "Traceback" not in err
-    assert "event (0.4, 0.4): no robot senses it" in err
+    assert "event (0.4, 0.4): no robot senses it" in out  # the summary line is on stdout
     data = json.loads(state.read_text())
     (e,) = data["dispatch"]["events"]
     assert e["status"] == "not sensed" and e["robots"] == [] and e["leader"] is None

@@ -20,6 +20,7 @@ from swarmphys import bundled_scenarios, run_coverage
 from swarmphys.cli import main
 from swarmphys.cli.summary import certificate_clause, summary_line
 from swarmphys.scenario import load_scenario
+from tests.runs.shared import cached_run
 
 REAL_MAPS = ("gdc-3ne", "aws-hospital", "ipa-apartment", "aws-bookstore")
 
@@ -72,7 +73,7 @@ def test_the_default_budget_follows_the_floor() -> None:
 def test_the_certificate_is_claimed_only_where_coverage_is_measured_complete(name: str) -> None:
     """Mistake caught: "no coverage hole" said of a run whose measured coverage missed the goal
     (one robot in a large room has b0 = 1, b1 = 0 too)."""
-    m = run_coverage(load_scenario(name), dispatch=False).metrics
+    m = cached_run(name).metrics  # the coverage phase's figures (events run after them)
     clause = certificate_clause(m) or ""
     covered = m.get("coverage_reachable", m["coverage_fraction"])
     if clause.endswith("no coverage hole"):

@@ -1,4 +1,4 @@
-"""Coverage that does not stop short (issue 8): corridors narrower than r_v, a T-junction with a
+"""Coverage that does not stop short: corridors narrower than r_v, a T-junction with a
 room behind a door, acute spikes, furnished rooms with pillars near walls and corners."""
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from swarmphys.analysis.metrics import free_space
 from tests.floors import builders as floors
 from tests.runs.test_run import _assert_physical
 
-R, RV = 0.1, 2.5  # the corridors of issue 8's table
+R, RV = 0.1, 2.5  # the corridors of the hard-floors table
 
 
 def _covered(scn, at_least: float = 0.99) -> dict:
@@ -32,7 +32,7 @@ def _covered(scn, at_least: float = 0.99) -> dict:
 
 @pytest.mark.parametrize("width", [0.6, 1.0, 1.5])
 def test_corridor_narrower_than_rv_is_covered_by_about_a_single_file(width: float) -> None:
-    """Issue 8's table: 40 long, base at one end; the old rules stopped after 1-2 robots."""
+    """The hard-floors table: 40 long, base at one end; the old rules stopped after 1-2 robots."""
     scn = floors.corridor(width, 40.0, R, RV)
     assert free_space(scn).area == pytest.approx(40.0 * width)
     m = _covered(scn)
@@ -70,7 +70,7 @@ def _tip_angles(poly: Polygon) -> list[float]:
 
 
 def test_acute_spike_room_is_covered_into_its_tips() -> None:
-    scn = floors.spike_room(8)  # 0.973 under the rules before issue 8
+    scn = floors.spike_room(8)  # 0.973 under rules that closed a side at the first wall
     tips = [a for a in _tip_angles(Polygon(scn.boundary)) if a < 89.0]
     assert len(tips) >= 1 and max(tips) < 30.0  # acute spikes only (the room corners are 90)
     _covered(scn, 0.995)
@@ -96,7 +96,7 @@ def test_acute_spike_room_is_covered_into_its_tips() -> None:
 )
 def test_random_rooms_with_pillars_near_walls_and_corners_are_covered(w, h, pillars, seed) -> None:
     """Pockets between a pillar and a wall or a corner, entered through gaps a robot fits through
-    (R = 0.2, r_v = 4, as in issue 8). `benchmarks/hard_floors.py` runs 300 of them."""
+    (R = 0.2, r_v = 4). `benchmarks/hard_floors.py` runs 300 of them."""
     placed = []
     for where, k, t, s, g1, g2 in pillars:
         if where == "corner":

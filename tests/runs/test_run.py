@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 import os
@@ -18,6 +17,7 @@ from swarmphys.phases.coverage import CoveragePhase, assess
 from swarmphys.phases.results import CoverageResult
 from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
 from swarmphys.state import state_dict, write_state
+from tests.runs.shared import cached_run
 
 FLOORS = sorted((Path(__file__).parents[1] / "floors").glob("*.toml"))
 PEER = [f"sim_00{k}" for k in range(1, 9)] + ["sim_009_reachable", "sim_custom"]
@@ -28,9 +28,8 @@ def _run(source: str | Path, rules: str = "swarmphys") -> CoverageResult:
     return _cached_run(str(source), rules)
 
 
-@functools.cache
 def _cached_run(source: str, rules: str) -> CoverageResult:
-    return run_coverage(load_scenario(source, rules=rules))
+    return cached_run(source, rules)
 
 
 def _assert_physical(result) -> None:
@@ -175,7 +174,7 @@ def test_thesis_failure_case_sa2_is_mostly_covered() -> None:
     ),
     seed=st.integers(0, 1000),
 )
-# Pockets between a pillar and a wall or corner that the rules before issue 8 never entered
+# Pockets between a pillar and a wall or corner that rules that closed a side at the first wall never entered
 # (coverage 0.980, 0.950 and 0.983, "complete"): found at more examples than the default.
 @example(w=12.0, h=13.0, pillars=[(0.8125, 0.8125, 2.0)], seed=1)
 @example(w=12.0, h=10.0, pillars=[(0.8125, 0.25, 2.5)], seed=1)

@@ -1,5 +1,5 @@
-"""Saying what was missed (issue 8), unreachable area (9.3), the Rips certificate and the
-Voronoi picture (issue 5), against hand counts and independent computations."""
+"""Saying what was missed, unreachable area (9.3), the Rips certificate and the
+Voronoi picture, against hand counts and independent computations."""
 
 from __future__ import annotations
 

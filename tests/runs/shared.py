@@ -1,0 +1,15 @@
+"""Whole runs shared by the test modules of tests/runs: one run per scenario and rules per test
+process (a run is a pure function of them), so that modules asserting different things of the
+same run do not pay for it twice."""
+
+from __future__ import annotations
+
+import functools
+
+from swarmphys import CoverageResult, load_scenario, run_coverage
+
+
+@functools.cache
+def cached_run(source: str, rules: str = "swarmphys") -> CoverageResult:
+    """The run of a scenario (a bundled name or a file) under a rule set, its events included."""
+    return run_coverage(load_scenario(source, rules=rules))
