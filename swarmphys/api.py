@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from swarmphys.phases.episode import Hooks
 from swarmphys.phases.results import DEFAULT_MIN_COVERAGE, CoverageResult
 from swarmphys.phases.run import run_scenario
 from swarmphys.render.plan import (
@@ -146,6 +147,7 @@ def run(
     recorder = TrajectoryRecorder(dt=DT) if trajectories else None
     touches: list[TouchEvent] | None = [] if recorder is not None else None
     sinks = [f for f in (recorder, on_snapshot) if f is not None]
+    keep_frames = video is not None and not sinks  # only the video wants frames: build no others
     if recorder is not None:
         progress = _counting(progress, recorder)
 
@@ -158,8 +160,7 @@ def run(
             every=every,
             progress=progress,
             incremental=incremental,
-            stop=stop,
-            touch_log=touches,
+            hooks=Hooks(stop, touches, plan.keeps if keep_frames and plan is not None else None),
         )
 
     if video is None:

@@ -30,7 +30,7 @@ from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.drives import Controller
 from swarmphys.phases.budget import budget_for
 from swarmphys.phases.deployment import MIN_ROOM, Deployment
-from swarmphys.phases.episode import Episode, Stream, stream
+from swarmphys.phases.episode import Episode, Hooks, Stream, stream
 from swarmphys.phases.failures import Failures
 from swarmphys.phases.junction import Junction
 from swarmphys.phases.live import LiveCoverage
@@ -39,7 +39,6 @@ from swarmphys.phases.removal import Removal
 from swarmphys.phases.results import STOPPED, CoverageResult, Robot
 from swarmphys.scenario.spec import Scenario
 from swarmphys.snapshot import Snapshot, StopRequested
-from swarmphys.world.physics import TouchEvent
 
 __all__ = ["CoveragePhase", "angle_tolerance", "assess", "cover"]
 
@@ -72,8 +71,7 @@ class CoveragePhase:
         every: int = 4,
         live_coverage: bool = False,
         footprints: bool = False,
-        stop: Callable[[], str | None] | None = None,
-        touch_log: list[TouchEvent] | None = None,
+        hooks: Hooks | None = None,
     ) -> None:
         cov = scn.coverage
         self.scn = scn
@@ -93,7 +91,7 @@ class CoveragePhase:
             screen=cov.screen_second_chances,
         )
         self.episode = ep = Episode(
-            scn, disc, self.planner, on_snapshot=on_snapshot, every=every, stop=stop, touch_log=touch_log
+            scn, disc, self.planner, on_snapshot=on_snapshot, every=every, hooks=hooks
         )
         self.redundancy = RedundancyTracker(tol)
         self.timers = Timers()
@@ -256,14 +254,12 @@ def cover(
     progress: Callable[[int, int], None] | None = None,
     max_cycles: int | None = None,
     footprints: bool = False,
-    stop: Callable[[], str | None] | None = None,
-    touch_log: list[TouchEvent] | None = None,
+    hooks: Hooks | None = None,
 ) -> tuple[CoverageResult, Episode]:
     """The coverage phase on a validated scenario until the fence is empty or robots/time run
     out: its result and the episode it leaves (for the dispatch phase). `footprints` measures
     how close the expansions of the steps of several base stations came (`drive_gap_min`,
-    `push_gap_min`; slower). `stop` is asked every physics step for a reason to end now (Ctrl-C);
-    `touch_log` receives every touch event of the run."""
+    `push_gap_min`; slower). `hooks` stop the run, log its touches, skip frames (`Hooks`)."""
     t_start = time.perf_counter()
     phase = CoveragePhase(
         scn,
@@ -272,8 +268,7 @@ def cover(
         every=every,
         live_coverage=on_snapshot is not None,
         footprints=footprints,
-        stop=stop,
-        touch_log=touch_log,
+        hooks=hooks,
     )
     try:
         complete, reason = phase.run(progress, max_cycles, t_start)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from enum import IntEnum
 from typing import Protocol
 
@@ -53,6 +54,18 @@ class Network(Protocol):
     def edge_kinds(self) -> dict[tuple[int, int], int]: ...
 
 
+@dataclass(frozen=True)
+class Hooks:
+    """What a caller may attach to a run beside its snapshot sink: `stop`, asked every physics
+    step for a reason to end the run now (Ctrl-C); `touch_log`, which receives every touch event;
+    `keep_frame`, asked before a coverage frame is built whether the sink wants that step's frame
+    (a video that hurries through idle cycles need not build the frames it drops)."""
+
+    stop: Callable[[], str | None] | None = None
+    touch_log: list[TouchEvent] | None = None
+    keep_frame: Callable[[int], bool] | None = None
+
+
 class Episode:
     """The world of one run, its robots and the slots they hold, and the frames it emits."""
 
@@ -64,8 +77,7 @@ class Episode:
         *,
         on_snapshot: Callable[[Snapshot], None] | None = None,
         every: int = 4,
-        stop: Callable[[], str | None] | None = None,
-        touch_log: list[TouchEvent] | None = None,
+        hooks: Hooks | None = None,
     ) -> None:
         cov = scn.coverage
         self.scn = scn
@@ -73,13 +85,13 @@ class Episode:
         self.network = network
         self.rng = np.random.default_rng(cov.seed)  # the headings new robots start with
         self.world = World(scn.walls(), scn.robot.radius, touch_sensors=cov.touch_sensors)
-        self.world.touch_log = touch_log  # every touch event of the run goes here too, when given
+        self.hooks = hooks = hooks or Hooks()
+        self.world.touch_log = hooks.touch_log  # every touch event of the run goes here too, when given
         self.camera = Camera(
             self.world, scn.robot.visibility, cov.bearing_noise, stream(cov.seed, Stream.BEARING)
         )
         self.on_snapshot = on_snapshot
         self.every = max(1, int(every))
-        self.stop = stop  # asked every physics step: a reason to end the run now (Ctrl-C), or None
         self.robot_at: dict[int, int] = {}  # slot -> robot id
         self.slot_of: dict[int, int] = {}  # robot id -> slot
         self.slot_pos: dict[int, Point] = {}  # slot -> where its robot ended
@@ -155,7 +167,7 @@ class Episode:
 
     def check_stop(self) -> None:
         """Raise StopRequested(reason) when the run was asked to end (Ctrl-C between two steps)."""
-        why = self.stop() if self.stop is not None else None
+        why = self.hooks.stop() if self.hooks.stop is not None else None
         if why:
             raise StopRequested(why)
 
@@ -163,8 +175,11 @@ class Episode:
         """The hook of every physics step: a frame to the sink every `every` steps, and the
         check whether the run was asked to end."""
         self.check_stop()
-        if self.on_snapshot is not None and self.world.steps % self.every == 0:
-            self.on_snapshot(self.snapshot())
+        steps = self.world.steps
+        if self.on_snapshot is not None and steps % self.every == 0:
+            keep = self.hooks.keep_frame
+            if keep is None or keep(steps):
+                self.on_snapshot(self.snapshot())
 
     def snapshot(self, caption: str = "") -> Snapshot:
         """A frozen frame of the world now, with the network's links by kind."""

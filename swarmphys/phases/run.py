@@ -8,10 +8,10 @@ from dataclasses import replace
 
 from swarmphys.phases.coverage import cover
 from swarmphys.phases.dispatch import Dispatcher
+from swarmphys.phases.episode import Hooks
 from swarmphys.phases.results import STOPPED, CoverageResult
 from swarmphys.scenario.spec import Scenario
 from swarmphys.snapshot import Snapshot, StopRequested
-from swarmphys.world.physics import TouchEvent
 
 __all__ = ["run_coverage", "run_scenario"]
 
@@ -25,8 +25,7 @@ def run_scenario(
     progress: Callable[[int, int], None] | None = None,
     max_cycles: int | None = None,
     footprints: bool = False,
-    stop: Callable[[], str | None] | None = None,
-    touch_log: list[TouchEvent] | None = None,
+    hooks: Hooks | None = None,
 ) -> CoverageResult:
     """Both phases on a validated scenario: coverage until the fence is empty or robots/time
     run out, then each event of the scenario (none: coverage alone). `footprints` measures how
@@ -39,8 +38,7 @@ def run_scenario(
         progress=progress,
         max_cycles=max_cycles,
         footprints=footprints,
-        stop=stop,
-        touch_log=touch_log,
+        hooks=hooks,
     )
     if not scn.events or result.stopped:
         return result
@@ -62,8 +60,7 @@ def run_coverage(
     max_cycles: int | None = None,
     dispatch: bool = True,
     footprints: bool = False,
-    stop: Callable[[], str | None] | None = None,
-    touch_log: list[TouchEvent] | None = None,
+    hooks: Hooks | None = None,
 ) -> CoverageResult:
     """The package's entry point by its long-standing name: :func:`run_scenario` (coverage,
     then the events), or the coverage phase alone when `dispatch` is off."""
@@ -76,8 +73,7 @@ def run_coverage(
             progress=progress,
             max_cycles=max_cycles,
             footprints=footprints,
-            stop=stop,
-            touch_log=touch_log,
+            hooks=hooks,
         )
     result, _ = cover(
         scn,
@@ -87,7 +83,6 @@ def run_coverage(
         progress=progress,
         max_cycles=max_cycles,
         footprints=footprints,
-        stop=stop,
-        touch_log=touch_log,
+        hooks=hooks,
     )
     return result

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from swarmphys.render._pg import even, pygame_module
-from swarmphys.render.legend import draw_legend, draw_scale_bar, legend_entries
+from swarmphys.render.legend import draw_legend, draw_scale_bar, legend_entries, legend_panel, scale_bar
 from swarmphys.scenario.spec import Point, Scenario
 from swarmphys.snapshot import DispatchView, EdgeKind, Snapshot
 
@@ -94,6 +94,8 @@ class FrameRenderer:
         pg = pygame_module()
         self.scn = scn
         self.legend = legend  # the key of the colours and a scale bar on every frame
+        self._legends: dict[tuple[bool, bool], Any] = {}
+        self._scale_bar: Any = None
         self.speedup = speedup  # simulated seconds per second of video, shown as "x40" in the caption
         w, h = even(size[0], 16), even(size[1], 16)
         self.size: tuple[int, int] = (w, h)
@@ -241,9 +243,12 @@ class FrameRenderer:
         # 5. caption strip, then the key of the colours and a scale bar in metres.
         self._draw_caption(surf, snap, int(alive_idx.size), n)
         if self.legend:
-            rows = legend_entries(snap.dispatch is not None, bool(snap.unreached))
-            draw_legend(surf, self._small_font, COLORS, EDGE_COLORS, self.caption_height, rows)
-            draw_scale_bar(surf, self._small_font, self.length_to_pixels(1.0))
+            draw_legend(
+                surf, self._legend(snap.dispatch is not None, bool(snap.unreached)), self.caption_height
+            )
+            if self._scale_bar is None:
+                self._scale_bar = scale_bar(self._small_font, self.length_to_pixels(1.0), self.size[0])
+            draw_scale_bar(surf, self._scale_bar)
         return surf
 
     def _hatch(self) -> Any:
@@ -406,6 +411,14 @@ class FrameRenderer:
             for x, y in spos[dead].tolist():
                 line(surf, col, (x - d, y - d), (x + d, y + d), wdt)
                 line(surf, col, (x - d, y + d), (x + d, y - d), wdt)
+
+    def _legend(self, dispatch: bool, unreached: bool) -> Any:
+        """The legend panel for frames of this kind (made once, then blitted)."""
+        key = (dispatch, unreached)
+        if key not in self._legends:
+            rows = legend_entries(dispatch, unreached)
+            self._legends[key] = legend_panel(self._small_font, COLORS, EDGE_COLORS, rows)
+        return self._legends[key]
 
     def caption_text(self, snap: Snapshot, n_alive: int | None = None, n: int | None = None) -> str:
         """The caption line of ``snap``: name, step, cycle, robots alive, coverage, caption."""

@@ -12,7 +12,15 @@ from typing import Any
 from swarmphys.render._pg import pygame_module
 from swarmphys.snapshot import EdgeKind
 
-__all__ = ["LEGEND_ROBOTS", "draw_legend", "draw_scale_bar", "legend_entries", "nice_length"]
+__all__ = [
+    "LEGEND_ROBOTS",
+    "draw_legend",
+    "draw_scale_bar",
+    "legend_entries",
+    "legend_panel",
+    "nice_length",
+    "scale_bar",
+]
 
 # (label, colour key, glyph): robots and markers of the coverage phase
 LEGEND_ROBOTS: tuple[tuple[str, str, str], ...] = (
@@ -78,43 +86,49 @@ def _glyph(surf: Any, glyph: str, colour: Any, x: int, y: int, s: int) -> None:
         pg.draw.rect(surf, colour[:3], (x, y + 2, s, s - 4))
 
 
-def draw_legend(
-    surf: Any, font: Any, colours: dict[str, Any], edge_colours: dict[int, Any], top: int, rows: list
-) -> None:
-    """The legend panel in the top-right corner, just below the caption strip (`top` pixels)."""
+def legend_panel(font: Any, colours: dict[str, Any], edge_colours: dict[int, Any], rows: list) -> Any:
+    """The legend as a translucent panel surface (drawn once per renderer and set of rows)."""
     pg = pygame_module()
     s = max(8, font.get_linesize() - 2)
     labels = [font.render(label, True, (20, 20, 20)) for label, _, _ in rows]
     w = max(t.get_width() for t in labels) + s + 14
     h = len(rows) * (s + 2) + 8
-    x0 = surf.get_width() - w - 6
     panel = pg.Surface((w, h), pg.SRCALPHA)
     panel.fill((255, 255, 255, 210))
-    surf.blit(panel, (x0, top + 6))
-    pg.draw.rect(surf, (180, 180, 180), (x0, top + 6, w, h), 1)
+    pg.draw.rect(panel, (180, 180, 180), (0, 0, w, h), 1)
     for k, ((_, glyph, key), text) in enumerate(zip(rows, labels, strict=True)):
-        y = top + 10 + k * (s + 2)
+        y = 4 + k * (s + 2)
         colour = edge_colours[key] if glyph == "edge" else colours[key]
-        _glyph(surf, glyph, colour, x0 + 4, y, s)
-        surf.blit(text, (x0 + s + 10, y + (s - text.get_height()) // 2))
+        _glyph(panel, glyph, colour, 4, y, s)
+        panel.blit(text, (s + 10, y + (s - text.get_height()) // 2))
+    return panel
 
 
-def draw_scale_bar(surf: Any, font: Any, pixels_per_metre: float) -> float:
-    """A bar of a round length (about a fifth of the frame width) in the bottom-left corner;
-    returns its length in metres (0 when the frame is too small for one)."""
+def draw_legend(surf: Any, panel: Any, top: int) -> None:
+    """The legend panel in the top-right corner, just below the caption strip (`top` pixels)."""
+    surf.blit(panel, (surf.get_width() - panel.get_width() - 6, top + 6))
+
+
+def scale_bar(font: Any, pixels_per_metre: float, frame_width: int) -> Any | None:
+    """A bar of a round length (about a fifth of the frame width) with its label, as a surface;
+    None when the frame is too small for one."""
     pg = pygame_module()
-    w, h = surf.get_size()
-    metres = nice_length(0.2 * w / pixels_per_metre) if pixels_per_metre > 0 else 0.0
+    metres = nice_length(0.2 * frame_width / pixels_per_metre) if pixels_per_metre > 0 else 0.0
     px = round(metres * pixels_per_metre)
     if px < 4:
-        return 0.0
+        return None
     label = font.render(f"{metres:g} m", True, (20, 20, 20))
-    x, y = 10, h - 10
-    back = pg.Surface((px + label.get_width() + 18, label.get_height() + 8), pg.SRCALPHA)
-    back.fill((255, 255, 255, 200))
-    surf.blit(back, (x - 4, y - label.get_height() - 4))
-    pg.draw.line(surf, (20, 20, 20), (x, y - 3), (x + px, y - 3), 3)
-    pg.draw.line(surf, (20, 20, 20), (x, y - 8), (x, y), 2)
-    pg.draw.line(surf, (20, 20, 20), (x + px, y - 8), (x + px, y), 2)
-    surf.blit(label, (x + px + 8, y - label.get_height()))
-    return metres
+    bar = pg.Surface((px + label.get_width() + 18, label.get_height() + 8), pg.SRCALPHA)
+    bar.fill((255, 255, 255, 200))
+    y = bar.get_height() - 6
+    pg.draw.line(bar, (20, 20, 20), (4, y - 3), (4 + px, y - 3), 3)
+    pg.draw.line(bar, (20, 20, 20), (4, y - 8), (4, y), 2)
+    pg.draw.line(bar, (20, 20, 20), (4 + px, y - 8), (4 + px, y), 2)
+    bar.blit(label, (px + 12, y - label.get_height()))
+    return bar
+
+
+def draw_scale_bar(surf: Any, bar: Any | None) -> None:
+    """The scale bar in the bottom-left corner."""
+    if bar is not None:
+        surf.blit(bar, (6, surf.get_height() - bar.get_height() - 4))
