@@ -42,10 +42,13 @@ from swarmphys.snapshot import Snapshot, StopRequested
 
 __all__ = ["CoveragePhase", "angle_tolerance", "assess", "cover"]
 
-# A run stops once its fence holds more than GROWTH_PER_SLOT open items per robot (with at least
-# GROWTH_MIN_SLOTS robots): the fence grows faster than robots fill it, and would grow without
-# bound (the noise-free bundled floors stay below 1.6 items per robot after 20 robots).
+# A run stops once its fence holds more than GROWTH_PER_SLOT open items per robot while it holds
+# more robots than GROWTH_FROM_BOUND times the area bound (and at least GROWTH_MIN_SLOTS): the
+# fence grows faster than robots fill it, and would grow without bound. A sound run's fence is
+# wide only early on (a peer map opens 3.3 items per robot at 20 robots) and narrows as robots
+# reach the bound; every bundled floor ends within 2.3 x its bound.
 GROWTH_PER_SLOT = 3.0
+GROWTH_FROM_BOUND = 1.5
 GROWTH_MIN_SLOTS = 20
 # A drive's physics steps do not grow as R shrinks: a body moves at least r_v / 60 per step
 # (below every shipped floor's 0.8 R, so their runs are unchanged).
@@ -148,7 +151,9 @@ class CoveragePhase:
         per base station), let a robot fail. Returns (complete, why not)."""
         cov = self.scn.coverage
         planner, ep = self.planner, self.episode
-        budget = budget_for(cov, metrics.bounds(self.scn)["bound_area"], max_cycles)
+        bound = float(metrics.bounds(self.scn)["bound_area"])
+        budget = budget_for(cov, bound, max_cycles)
+        growth_from = max(GROWTH_MIN_SLOTS, GROWTH_FROM_BOUND * bound)
         t_start = time.perf_counter() if started is None else started
         stalled, closed = 0, len(planner.closed)
         while True:
@@ -173,7 +178,7 @@ class CoveragePhase:
             slots, fence = len(ep.robot_at), planner.open_items()
             if progress is not None:
                 progress(slots, fence)
-            if slots >= GROWTH_MIN_SLOTS and fence > GROWTH_PER_SLOT * slots:
+            if slots >= growth_from and fence > GROWTH_PER_SLOT * slots:
                 return False, self._why_growing(slots, fence)
 
     def _next_round(self) -> list:
