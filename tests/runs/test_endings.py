@@ -162,3 +162,17 @@ def test_api_refuses_what_the_cli_refuses(tmp_path: Path) -> None:
     assert not (tmp_path / "nowhere").exists()
     with pytest.raises(ValueError, match="unsupported video extension"):
         swarmphys.run("rect-25x20", video=tmp_path / "x.avi")
+
+
+def test_bearing_noise_the_fence_test_cannot_take_ends_the_run_early() -> None:
+    """Mistake caught: 17 degrees of bearing noise running on for minutes (the fence grew to
+    thousands of items while robots piled up): it ends as soon as the fence outgrows the network,
+    with the noise named as the reason."""
+    import math
+    import time
+
+    t0 = time.perf_counter()
+    m = run_coverage(load_scenario("rect-25x20", bearing_noise=math.radians(17.0))).metrics
+    assert not m["complete"] and "fence grows without bound" in m["incomplete_reason"]
+    assert "bearing noise of 17.0 deg" in m["incomplete_reason"]
+    assert m["robots"] <= 2 * 23 and time.perf_counter() - t0 < 60
