@@ -40,6 +40,9 @@ _HELP = {
     "head on that robots watch both ways",
     "source_protocol": "how base stations share a step: a base with no item of its own takes one "
     "too (share, the swarmphys rules' default) or deploys only items closest to it (closest, 8.1.5)",
+    "motion": "how drives are realised: ideal (the goal's world point, driven to) or homing "
+    "(bearing-only visual homing on the camera, touch ring and odometry, 7.2.2)",
+    "odometry_drift": "(homing) odometry's relative error per metre travelled",
 }
 
 COVERAGE_OPTIONS: tuple[str, ...] = tuple(

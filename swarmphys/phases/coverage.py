@@ -28,9 +28,11 @@ from swarmphys.analysis.assess import analyse
 from swarmphys.analysis.footprints import Footprints
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.drives import Controller
+from swarmphys.control.homing import Homing
 from swarmphys.phases.deployment import Deployment
 from swarmphys.phases.episode import Episode, Stream, stream
 from swarmphys.phases.failures import Failures
+from swarmphys.phases.homing_moves import HomingMoves
 from swarmphys.phases.junction import Junction
 from swarmphys.phases.live import LiveCoverage
 from swarmphys.phases.perception import Perception, Timers
@@ -38,6 +40,7 @@ from swarmphys.phases.removal import Removal
 from swarmphys.phases.results import STOPPED, CoverageResult, Robot
 from swarmphys.scenario.spec import Scenario
 from swarmphys.snapshot import Snapshot, StopRequested
+from swarmphys.world.sensing import Odometry
 
 __all__ = ["CoveragePhase", "angle_tolerance", "assess", "cover"]
 
@@ -90,6 +93,10 @@ class CoveragePhase:
         self.placement_rounds = 0  # deployment steps that placed at least one robot
         self.live = LiveCoverage(ep, live_coverage)
         self.controller = Controller(ep.world, disc, scn.robot.visibility, hook=self._after_step)
+        homing = None
+        if cov.motion == "homing":  # 7.2.2 closed: drives steered by the camera and odometry
+            odometry = Odometry(ep.world, cov.odometry_drift, stream(cov.seed, Stream.ODOMETRY))
+            homing = HomingMoves(ep, Homing(ep.world, disc, ep.camera, odometry, hook=self._after_step))
         self.perception = Perception(ep, self.planner, self.redundancy, self.timers)
         # ground truth of the steps of several base stations, on request (it costs about a
         # quarter of the run's time)
@@ -107,6 +114,7 @@ class CoveragePhase:
             self.timers,
             stream(cov.seed, Stream.PLACEMENT),
             prints,
+            homing,
         )
         rim_rng = stream(cov.seed, Stream.REMOVAL)
         self.removal = Removal(

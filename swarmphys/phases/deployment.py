@@ -20,6 +20,7 @@ from swarmphys.analysis.footprints import Footprints
 from swarmphys.control.drives import Controller
 from swarmphys.control.result import DriveStatus
 from swarmphys.phases.episode import Episode
+from swarmphys.phases.homing_moves import HomingMoves
 from swarmphys.phases.live import LiveCoverage
 from swarmphys.phases.perception import Perception, Timers
 from swarmphys.world.sensing import wrap_angle
@@ -58,6 +59,7 @@ class Deployment:
         timers: Timers,
         place_rng: np.random.Generator,
         footprints: Footprints | None = None,
+        homing: HomingMoves | None = None,
     ) -> None:
         self.episode, self.planner, self.controller = episode, planner, controller
         self.perception, self.live, self.timers = perception, live, timers
@@ -69,6 +71,10 @@ class Deployment:
         self.rejected = 0
         self.retracted = 0  # accepted drives of a step whose push could not run (several bases)
         self._tracing: Footprints | None = None  # set while a step of several expansions runs
+        # the homing motion (7.2.2 closed): test drives, pushes and returns steered by the camera;
+        # None: the ideal motion (the controller drives to the goal's world point)
+        self.homing = homing
+        self._drivers: set[int] = set()  # the robots that test-drove this step (homing)
 
     def sample(self) -> None:
         """The physics-step hook's part: where the bodies of a step of several expansions are."""
@@ -80,16 +86,19 @@ class Deployment:
         drives retracted because their push could not run, and (with footprints) the
         smallest gaps (centre distance - 2R), ground truth, between two test drives of one
         step (whole footprints) and between the robots of two pushes (at one instant)."""
-        if len(self.episode.bases) < 2:
-            return {}
-        out: dict[str, Any] = {"shared_steps": self.shared_steps, "retracted": self.retracted}
-        if self.footprints is not None:
-            out.update(self.footprints.figures())
+        out: dict[str, Any] = {}
+        if len(self.episode.bases) >= 2:
+            out = {"shared_steps": self.shared_steps, "retracted": self.retracted}
+            if self.footprints is not None:
+                out.update(self.footprints.figures())
+        if self.homing is not None:
+            out.update(self.homing.figures())
         return out
 
     # -- one step -----------------------------------------------------------------------------
     def cycle(self, exp: Expansion) -> bool:
         """Test drive, then push along the path if the planner accepts; True if a slot was added."""
+        self._drivers = set()
         placed = self.try_drive(exp)
         if placed is None:
             return False
@@ -102,6 +111,7 @@ class Deployment:
         if len(exps) == 1:
             return int(self.cycle(exps[0]))
         self.shared_steps += 1
+        self._drivers = set()
         self._tracing = self.footprints
         try:
             placed = [p for e in exps if (p := self.try_drive(e)) is not None]
@@ -168,11 +178,15 @@ class Deployment:
         where = ep.slot_pos
         heading = {s: ep.world.angle(ep.robot_at[s]) for s in set(exp.keep) | {driver_slot}}
         driver = ep.spawn(ep.bases[driver_slot]) if from_base else ep.robot_at[driver_slot]
+        if from_base and self.homing is not None:
+            self.homing.launch(driver, ep.robot_at[driver_slot])
+        self._drivers.add(driver)
         if self._tracing is not None:
             self._tracing.own(driver, path[0])
         goal = self.controller.goal(exp.drive, where, heading)
+        ideal = goal
         r_p = ep.scn.coverage.placement_noise
-        if r_p > 0.0:  # footnote 6: newPlace = targetPlace + N(0, r_p^2 I), the controller misses
+        if r_p > 0.0 and self.homing is None:  # footnote 6: newPlace = targetPlace + N(0, r_p^2 I), the controller misses
             dx, dy = self.place_rng.normal(0.0, r_p, 2)
             goal = (goal[0] + float(dx), goal[1] + float(dy))
         keep = [where[k] for k in exp.keep]
@@ -180,14 +194,15 @@ class Deployment:
         ep.moving = {driver}
         t0 = time.perf_counter()
         release = ep.bases.get(driver_slot)
+        keep_all = self.planner.rules == "thesis"
         if exp.follow:  # a second chance: slide along and follow the walls it meets
             res = self.controller.wall_drive(
                 driver, goal, keep, release=release, hand=exp.follow, inert=ep.dead.keys()
             )
+        elif self.homing is not None:
+            res = self.homing.test_drive(exp, driver, keep_all, from_base)
         else:
-            res = self.controller.test_drive(
-                driver, goal, keep, release=release, keep_all=self.planner.rules == "thesis"
-            )
+            res = self.controller.test_drive(driver, goal, keep, release=release, keep_all=keep_all)
         status = res.status
         if status == DriveStatus.ROBOT and res.touched and all(t in ep.dead for t in res.touched):
             status = DriveStatus.INERT  # the body it touched answers no message: a dead robot (8.1.4)
@@ -224,6 +239,10 @@ class Deployment:
             self.planner.close(exp.item)
         self.timers.physics += time.perf_counter() - t0
         new_slot = self.planner.new_slot()
+        if self.homing is not None:  # odometry's length of the new link; how far from the ideal
+            self.homing.lengths[frozenset((driver_slot, new_slot))] = res.travelled
+            if accepted and status in (DriveStatus.ARRIVED, DriveStatus.SIGHT) and not exp.follow:
+                self.homing.record(ep.world.position(driver), ideal)
         self.planner.record_origin(new_slot, exp.item)
         ep.assign(new_slot, driver)
         return Placed(exp, new_slot, driver, outcome, from_base, res.path)
@@ -262,9 +281,13 @@ class Deployment:
         if from_base:  # it goes back into its base station (the base robot stands there)
             ep.unspawn(driver)
             return True
-        if len(path) > 2:  # it went along walls: back the way it came
-            self.controller.retrace(driver, path)
-        if not self.controller.move_all({driver: ep.slot_pos[slot]}, avoid=bool(ep.dead))[driver]:
+        if self.homing is not None and len(path) <= 2:
+            back = self.homing.go_back(driver, self._drivers)
+        else:
+            if len(path) > 2:  # it went along walls: back the way it came
+                self.controller.retrace(driver, path)
+            back = self.controller.move_all({driver: ep.slot_pos[slot]}, avoid=bool(ep.dead))[driver]
+        if not back:
             if stay and self.seen(driver, slot):
                 return False
             ep.assign(slot, driver)  # blocked on the way back: the slot is where it stopped
@@ -280,6 +303,7 @@ class Deployment:
         paths = [p.exp.path for p in placed if not p.from_base]
         if paths:
             changed += self.push_paths(paths)
+        self._drivers = set()
         self.timers.physics += time.perf_counter() - t0
         ep.moving = set()
         ep.just_placed = placed[-1].driver
@@ -329,6 +353,8 @@ class Deployment:
                 for r in movers[len(movers) - len(path) + 1 :]:
                     self._tracing.own(r, path[0])
             dest += list(path[1:])
+        if self.homing is not None:
+            return self._home_paths(paths, movers, dest, release)
         targets = {r: ep.slot_pos[d] for r, d in zip(movers, dest, strict=True)}
         headings = {r: ep.world.angle(ep.robot_at[d]) for r, d in zip(movers, dest, strict=True)}
         ep.moving = set(movers)
@@ -344,3 +370,20 @@ class Deployment:
                 ep.slot_pos[d] = ep.world.position(r)
                 stale.append(d)
         return stale
+
+    def _home_paths(
+        self, paths: list[tuple[int, ...]], movers: list[int], dest: list[int], release: dict[int, Point]
+    ) -> list[int]:
+        """The push under the homing motion: each mover homes on its predecessor's bearings
+        (`HomingMoves.push`); every mover looks again where it ended."""
+        ep = self.episode
+        assert self.homing is not None
+        froms = [s for path in paths for s in path[:-1]]
+        for r, path in zip([m for m in movers if m in release], paths, strict=True):
+            self.homing.launch(r, ep.robot_at[path[0]])
+        ep.moving = set(movers)
+        self.homing.push(movers, dest, froms, self._drivers, release.keys())
+        for r, d in zip(movers, dest, strict=True):
+            ep.robot_at[d], ep.slot_of[r] = r, d
+            ep.slot_pos[d] = ep.world.position(r)  # bookkeeping: where its robot stands
+        return list(dest)

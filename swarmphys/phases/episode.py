@@ -34,6 +34,7 @@ class Stream(IntEnum):
     PLACEMENT = 3  # the controller's miss of a new place (footnote 6)
     BEARING = 4  # the camera's bearing noise
     DISPATCH = 6  # the event sensors of the dispatch phase (one per event)
+    ODOMETRY = 7  # the odometry's drift (the homing motion)
 
 
 def stream(seed: int, which: Stream, *more: int) -> np.random.Generator:

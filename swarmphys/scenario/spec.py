@@ -28,12 +28,14 @@ from swarmphys.scenario.values import (
 
 __all__ = [
     "LAWS",
+    "MOTIONS",
     "RULES",
     "SOURCE_PROTOCOLS",
     "CoverageParams",
     "DispatchParams",
     "EventSpec",
     "Law",
+    "Motion",
     "Point",
     "RobotSpec",
     "Rules",
@@ -49,6 +51,11 @@ SourceProtocol = Literal["share", "closest"]  # how base stations share a step's
 SOURCE_PROTOCOLS: tuple[SourceProtocol, ...] = get_args(SourceProtocol)
 Law = Literal["heuristic", "rough"]  # the cars' control law (A.2)
 LAWS: tuple[Law, ...] = get_args(Law)
+# how the disc robots' drives are realised: "ideal" computes where a bearing-defined goal lies
+# in the world and drives the body there (the thesis assumes its controller converges, 7.2.2);
+# "homing" steers each robot by what its camera, touch ring and odometry sense (7.2.2 closed)
+Motion = Literal["ideal", "homing"]
+MOTIONS: tuple[Motion, ...] = get_args(Motion)
 
 _NAME_RE = re.compile(r"[A-Za-z0-9._-]+")
 
@@ -85,6 +92,11 @@ class CoverageParams:
     # too) or "closest" (8.1.5: only items closest to it); unset: share under the swarmphys
     # rules, closest under the thesis rules
     source_protocol: SourceProtocol | None = None
+    # the motion layer: "ideal" (the stand-in for 7.2.2) or "homing" (bearing-only visual homing)
+    motion: Motion = "ideal"
+    # (homing) odometry's error per metre travelled: a relative standard deviation of each
+    # drive's measured displacement (0.01 = 1 % drift); the ideal motion uses none
+    odometry_drift: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -211,6 +223,8 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
         boolean(file, f"coverage.{key}", getattr(cov, key))
     if cov.source_protocol is not None:
         one_of(file, "coverage.source_protocol", cov.source_protocol, SOURCE_PROTOCOLS)
+    one_of(file, "coverage.motion", cov.motion, MOTIONS)
+    in_range(file, "coverage.odometry_drift", cov.odometry_drift, 0.0, 0.5)
 
 
 def _check_events(file: str, events: tuple[EventSpec, ...], free: Any) -> None:

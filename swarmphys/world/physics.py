@@ -235,6 +235,9 @@ class World:
         """The pymunk body of robot rid (its body type says whether it is driven or parked)."""
         return self._bodies[rid]
 
+    def has_robot(self, rid: int) -> bool:
+        return rid in self._bodies
+
     def robot_ids(self) -> list[int]:
         return list(self._bodies)
 
