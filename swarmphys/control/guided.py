@@ -23,15 +23,15 @@ from swarmphys.control.homing import Homing
 from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.control.rules import BLOCKED, STALL_STEPS, TOUCH_ARRIVAL, Progress
 
-__all__ = ["FRAME", "Brief", "brief_for", "guided_drive"]
+__all__ = ["FRAME", "Brief", "brief_for", "guided_drive", "triangulate"]
 
 Vector = tuple[float, float]
-Kind = Literal["ray", "anchor_ray", "apex", "rays", "isosceles"]
+Kind = Literal["ray", "anchor_ray", "apex", "rays"]
 View = Mapping[int, float]  # robot id -> bearing, in the driver's frame
 
 FRAME = -1  # the key under which a message carries the sender's frame rotation
-_LATERAL = 3.0
-_APEX_TOLERANCE = 1e-3  # (times the leg) an apex drive this close to its apex has arrived  # gain of the bearing correction that holds a drive on its ray or bisector
+# Two sight lines to a landmark that cross at less than this tell nothing of its distance (rad).
+_SPREAD = math.radians(2.0)
 
 
 @dataclass(frozen=True)
@@ -100,86 +100,77 @@ def brief_for(
         mine, theirs = (drive.bearing_i, drive.bearing_j) if role == drive.i else (drive.bearing_j, drive.bearing_i)
         other = robot_of[drive.j if role == drive.i else drive.i]
         w = wrap_angle(theirs + message(other)[FRAME])
-        b0 = own[other]
-        gi = abs(wrap_angle(mine - b0))
-        go = abs(wrap_angle(w - (b0 + math.pi)))
-        if math.sin(mine - b0) * math.sin(w - b0) > 0.0 and gi + go < math.pi:
-            return _watch(Brief("rays", mine, other, w, **common))
-        return _watch(Brief("isosceles", mine, other, (math.pi - gi) / 2, **common))
+        return _watch(Brief("rays", mine, other, w, **common))
     raise TypeError(drive)
 
 
-def _direction(b: Brief, seen: View, d: Vector) -> Vector:
-    """The unit direction of this step, in the driver's frame (d: odometry displacement)."""
-    far = math.hypot(*d)
-    if b.kind == "anchor_ray" and b.other in seen:  # hold the ray: see its start straight behind
+def triangulate(b0: float, b1: float, d: Vector, spread: float = _SPREAD) -> Vector | None:
+    """Where a landmark stands in the odometry frame (its start S at the origin): seen at bearing
+    b0 from S and at b1 from here, d = S -> here by odometry. None while the two sight lines
+    cross at less than `spread` (the baseline is too short for the bearings to tell)."""
+    u0, u1 = unit(b0), unit(b1)
+    det = u1[0] * u0[1] - u0[0] * u1[1]
+    if abs(det) < math.sin(spread):
+        return None
+    r = (u1[0] * d[1] - d[0] * u1[1]) / det
+    return (r * u0[0], r * u0[1]) if r > 0.0 else None
+
+
+def _ray_limit(origin: Vector, u: Vector, centre: Vector, radius: float) -> float:
+    """Largest t >= 0 with |origin + t u - centre| <= radius (0 if never)."""
+    fx, fy = origin[0] - centre[0], origin[1] - centre[1]
+    bq = fx * u[0] + fy * u[1]
+    disc = bq * bq - (fx * fx + fy * fy - radius * radius)
+    return max(0.0, -bq + math.sqrt(disc)) if disc >= 0 else 0.0
+
+
+class _Guide:
+    """One drive's estimates, in its odometry frame: where each landmark it watches stands
+    (triangulated from the bearing it had at the start and the one it has now; until the
+    baseline tells, a link's nominal length `leg` along the start bearing)."""
+
+    def __init__(self, b: Brief, start: View, leg: float, limit: float) -> None:
+        self.b, self.start, self.leg, self.limit = b, start, leg, limit
+        self.at: dict[int, Vector] = {
+            k: (leg * math.cos(a), leg * math.sin(a)) for k, a in start.items()
+        }
+
+    def update(self, seen: View, d: Vector) -> None:
+        for k, a in seen.items():
+            if k in self.start:
+                x = triangulate(self.start[k], a, d)
+                if x is not None:
+                    self.at[k] = x
+
+    def target(self) -> Vector:
+        """The goal in the odometry frame (the rule of the Brief's kind)."""
+        b, leg = self.b, self.leg
         u = unit(b.direction)
-        e = wrap_angle(seen[b.other] - (b.direction + math.pi))
-        n = (-u[1], u[0])
-        v = (u[0] - _LATERAL * math.sin(e) * n[0], u[1] - _LATERAL * math.sin(e) * n[1])
-        return _norm(v)
-    if b.kind == "apex":  # toward the apex, the triangle solved from bearings and odometry
-        t = _apex_target(b, seen, d)
-        return _norm((t[0] - d[0], t[1] - d[1]))
-    return unit(b.direction)
-
-
-def _norm(v: Vector) -> Vector:
-    length = math.hypot(*v)
-    return (v[0] / length, v[1] / length) if length > 0 else (1.0, 0.0)
-
-
-def _apex_target(b: Brief, seen: View, d: Vector) -> Vector:
-    """The apex in its odometry frame: the other end O was at bearing b.direction from its start S;
-    from here it is at the bearing it sees now, and odometry gives S -> here: the law of sines
-    gives |SO|, and the apex of legs `stop_at` on O's side b.side is at angle acos(|SO| / 2 leg)
-    off S -> O. Before it has gone a step, or with O out of sight, |SO| is taken to be a leg
-    (the equilateral apex: links at the edge of visibility)."""
-    leg = b.stop_at or 0.0
-    so = leg
-    far = math.hypot(*d)
-    if far > 1e-6 and b.other in seen:
-        t0 = unit(b.direction)
-        at_s = math.acos(max(-1.0, min(1.0, (d[0] * t0[0] + d[1] * t0[1]) / far)))
-        uo = unit(seen[b.other])
-        at_p = math.acos(max(-1.0, min(1.0, -(d[0] * uo[0] + d[1] * uo[1]) / far)))
-        at_o = math.pi - at_s - at_p
-        if at_o > 1e-3:
-            so = far * math.sin(at_p) / math.sin(at_o)
-    alpha = math.acos(max(-1.0, min(1.0, so / (2.0 * leg)))) if leg > 0 else math.pi / 3
-    a = b.direction + b.side * alpha
-    return (leg * math.cos(a), leg * math.sin(a))
-
-
-def _left(b: Brief, d: Vector, seen: View) -> float:
-    """What is left of an odometry goal (inf for a goal an event defines)."""
-    if b.stop_at is None:
-        return math.inf
-    if b.kind == "apex":
-        t = _apex_target(b, seen, d)
-        return math.hypot(t[0] - d[0], t[1] - d[1])
-    u = unit(b.direction)
-    return max(b.stop_at - (d[0] * u[0] + d[1] * u[1]), 0.0)
-
-
-def _arrived(b: Brief, seen: View, d: Vector, sign0: list[float]) -> bool:
-    """Has it reached the goal the Brief's event defines?"""
-    far = math.hypot(*d)
-    if b.stop_at is not None:
-        return _left(b, d, seen) <= (1e-9 if b.kind != "apex" else _APEX_TOLERANCE * b.stop_at)
-    if b.other is None or b.other not in seen:
-        return False
-    uo = unit(seen[b.other])
-    if b.kind == "rays":  # on the other end's ray: the bearing of the other end crosses it
-        w = unit(b.other_ray)
-        s = w[0] * -uo[1] - w[1] * -uo[0]  # cross(w, u(other -> here))
-        if not sign0:
-            sign0.append(s)
-        return s * sign0[0] < 0.0
-    if far < 1e-9:  # isosceles: the angle at it between its start and the other end
-        return False
-    back = (-d[0] / far, -d[1] / far)
-    return math.acos(max(-1.0, min(1.0, back[0] * uo[0] + back[1] * uo[1]))) <= b.other_ray
+        if b.kind == "apex":
+            o = self.at.get(b.other or 0, (leg * u[0], leg * u[1]))
+            so = math.hypot(*o)
+            alpha = math.acos(max(-1.0, min(1.0, so / (2.0 * leg))))
+            a = math.atan2(o[1], o[0]) + b.side * alpha
+            return (leg * math.cos(a), leg * math.sin(a))
+        origin: Vector = (0.0, 0.0)
+        t = leg
+        if b.kind == "anchor_ray":
+            origin = self.at.get(b.other or 0, origin)
+            t = min(t, _ray_limit(origin, u, (0.0, 0.0), leg))  # its own start is a limit too
+        if b.kind == "rays":  # where the rays meet ahead of both within r_v, else the equilateral apex
+            o = self.at.get(b.other or 0, (leg * u[0], leg * u[1]))
+            t = math.hypot(*o)
+            w = unit(b.other_ray)
+            den = u[0] * w[1] - u[1] * w[0]
+            if abs(den) > 1e-9:
+                ti = (o[0] * w[1] - o[1] * w[0]) / den
+                si = (o[0] * u[1] - o[1] * u[0]) / den
+                if 0 < ti < self.limit and 0 < si < self.limit:
+                    t = ti
+        for k in b.limits:
+            if k in self.at:
+                t = min(t, _ray_limit(origin, u, self.at[k], leg))
+        return (origin[0] + t * u[0], origin[1] + t * u[1])
 
 
 def _links_hold(h: Homing, b: Brief, seen: View, d: Vector, keep_all: bool) -> bool:
@@ -191,36 +182,39 @@ def _links_hold(h: Homing, b: Brief, seen: View, d: Vector, keep_all: bool) -> b
 
 
 def guided_drive(
-    h: Homing, rid: int, b: Brief, keep_all: bool, leaving: bool, max_steps: int | None = None
+    h: Homing,
+    rid: int,
+    b: Brief,
+    start: View,
+    keep_all: bool,
+    leaving: bool,
+    max_steps: int | None = None,
 ) -> DriveResult:
-    """Drive rid as the Brief says until its goal's event, a touch, a link it must keep about to
-    break, or no progress. Returns what the robot can tell (odometry's displacement)."""
+    """Drive rid toward the Brief's goal, re-solved each step from the bearings it sees and its
+    odometry (`start`: its view where it set off), until it gets there, a touch, a link it must
+    keep about to break, or no progress. Returns what the robot can tell (odometry)."""
     w, odo, R = h.world, h.odometry, h.robot.radius
     w.set_driven(rid, True)
     w.drain_touches()
     odo.start(rid)
     status, walls, touched = DriveStatus.STUCK, (), ()
-    progress, sign0 = Progress(R), []
-    was_seen: set[int] = set()
+    progress = Progress(R)
+    guide = _Guide(b, {k: a for k, a in start.items() if k in b.watch}, h.reach, h.visibility)
     speed = h.robot.max_speed(w.dt)
-    for _ in range(max_steps or h.budget(b.stop_at)):
+    for _ in range(max_steps or h.budget(h.reach)):
         d = odo.displacement(rid)
         seen = h.camera.look(rid, b.watch).bearings
-        gone = [k for k in b.limits if k in was_seen and k not in seen]
-        was_seen |= seen.keys()
-        if gone:  # a link that defines the goal broke: back off to where it was about to
-            _back_off(h, rid, d)
-            status = DriveStatus.ARRIVED
-            break
-        if _arrived(b, seen, d, sign0):
+        guide.update(seen, d)
+        t = guide.target()
+        left = math.hypot(t[0] - d[0], t[1] - d[1])
+        if left <= h.tolerance:
             status = DriveStatus.ARRIVED
             break
         if not _links_hold(h, b, seen, d, keep_all):
             status = DriveStatus.SIGHT
             break
-        u = _direction(b, seen, d)
-        s = min(speed, _left(b, d, seen) / w.dt)  # no overshoot of an odometry goal
-        v = (u[0] * s, u[1] * s)
+        s = min(speed, left / w.dt)  # no overshoot
+        v = ((t[0] - d[0]) / left * s, (t[1] - d[1]) / left * s)
         cut = h.motors.command(rid, *v)
         press = w.pressed(rid)
         if press is not None and math.hypot(*cut) < BLOCKED * s:
@@ -232,14 +226,15 @@ def guided_drive(
             leaving = False
         h.step()
         odo.update(rid)
-        hits = [t for t in w.drain_touches() if t.robot == rid]
+        hits = [e for e in w.drain_touches() if e.robot == rid]
         if hits:
-            walls = tuple(t.sensor for t in hits if t.kind == "wall")
-            touched = tuple(t.other for t in hits if t.kind == "robot")
-            near = _left(b, odo.displacement(rid), seen) <= TOUCH_ARRIVAL * R
+            walls = tuple(e.sensor for e in hits if e.kind == "wall")
+            touched = tuple(e.other for e in hits if e.kind == "robot")
+            d = odo.displacement(rid)
+            near = math.hypot(t[0] - d[0], t[1] - d[1]) <= TOUCH_ARRIVAL * R
             status = DriveStatus.ARRIVED if near else (DriveStatus.WALL if walls else DriveStatus.ROBOT)
             break
-        progress.update(-math.hypot(*odo.displacement(rid)))  # getting away from its start
+        progress.update(left)
         if progress.stalled(STALL_STEPS):
             break
     h.last_displacement[rid] = odo.displacement(rid)
@@ -248,29 +243,5 @@ def guided_drive(
         h.release_by_odometry(rid, force=True)
     odo.stop(rid)
     w.set_driven(rid, False)
-    resting = tuple(t.sensor for t in w.touching_walls(rid))
+    resting = tuple(e.sensor for e in w.touching_walls(rid))
     return DriveResult(status, travelled, tuple(sorted(set(walls) | set(resting))), touched)
-
-
-def _back_off(h: Homing, rid: int, d: Vector) -> None:
-    """Back off by odometry (1 - margin) r_v the way it came: the link that broke at r_v was about
-    to break there (the goals of the test drives sit at margin * r_v)."""
-    far = math.hypot(*d)
-    if far < 1e-9:
-        return
-    back = (-d[0] / far, -d[1] / far)
-    length = h.visibility - h.reach
-    start = d
-    speed = h.robot.max_speed(h.world.dt)
-    for _ in range(int(3 * length / (speed * h.world.dt)) + 5):
-        now = h.odometry.displacement(rid)
-        left = length - math.hypot(now[0] - start[0], now[1] - start[1])
-        if left <= h.tolerance:
-            break
-        s = min(speed, left / h.world.dt)
-        cut = h.motors.command(rid, back[0] * s, back[1] * s)
-        if math.hypot(*cut) < BLOCKED * s:
-            break
-        h.step()
-        h.odometry.update(rid)
-    h.world.drain_touches()

@@ -89,7 +89,7 @@ class HomingMoves:
             return {**in_frame(theirs, rot), FRAME: rot}
 
         brief = brief_for(exp.drive, role, driver, robot_of, own, message, exp.keep, self.homing.reach)
-        return guided_drive(self.homing, driver, brief, keep_all, leaving=from_base)
+        return guided_drive(self.homing, driver, brief, own, keep_all, leaving=from_base)
 
     def go_back(self, driver: int, moved: Collection[int] = ()) -> bool:
         """A rejected driver returns to where it set off: back along its way by odometry, then
