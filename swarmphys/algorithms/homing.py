@@ -56,9 +56,7 @@ def determined(desired: Mapping[int, float], spread: float = MIN_SPREAD) -> bool
     (7.2.2): two of the bearing lines must cross at more than `spread`."""
     angles = list(desired.values())
     s = math.sin(spread)
-    return any(
-        abs(math.sin(a - b)) > s for k, a in enumerate(angles) for b in angles[k + 1 :]
-    )
+    return any(abs(math.sin(a - b)) > s for k, a in enumerate(angles) for b in angles[k + 1 :])
 
 
 def homing_velocity(current: Mapping[int, float], desired: Mapping[int, float]) -> tuple[Vector, int]:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 from swarmphys.algorithms.angles import wrap_angle
@@ -58,7 +58,7 @@ class Brief:
 
 def _watch(b: Brief) -> Brief:
     ids = {*b.limits, *b.keep, *(() if b.other is None else (b.other,))}
-    return Brief(**{**b.__dict__, "watch": tuple(sorted(ids))})
+    return replace(b, watch=tuple(sorted(ids)))
 
 
 def brief_for(
@@ -80,13 +80,14 @@ def brief_for(
     stays = {s: r for s, r in robot_of.items() if r != driver}  # robots that stand while it drives
     keep_r = tuple(stays[s] for s in keep if s in stays and s != role)
     keep_start = role in keep
-    common = {"keep": keep_r, "keep_start": keep_start}
     if isinstance(drive, RayDrive):  # from i along its bearing: the goal is the reach away
-        return _watch(Brief("ray", drive.bearing, stop_at=reach, **common))
+        return _watch(Brief("ray", drive.bearing, stop_at=reach, keep=keep_r, keep_start=keep_start))
     if isinstance(drive, ApexDrive):
         other = robot_of[drive.j if role == drive.i else drive.i]
         sign = drive.side if role == drive.i else -drive.side
-        return _watch(Brief("apex", own[other], other, side=sign, stop_at=reach, **common))
+        return _watch(
+            Brief("apex", own[other], other, side=sign, stop_at=reach, keep=keep_r, keep_start=keep_start)
+        )
     if isinstance(drive, BisectorDrive):
         view = own if role == drive.i else message(robot_of[drive.i])
         bj, bk = view[robot_of[drive.j]], view[robot_of[drive.k]]
@@ -94,13 +95,25 @@ def brief_for(
         a = wrap_angle(bj + drive.side * wedge / 2)
         limits = tuple(stays[s] for s in (drive.i, drive.j, drive.k) if s != role and s in stays)
         if role == drive.i:
-            return _watch(Brief("ray", a, limits=limits, stop_at=reach, **common))
-        return _watch(Brief("anchor_ray", a, robot_of[drive.i], limits=limits, stop_at=reach, **common))
+            return _watch(Brief("ray", a, limits=limits, stop_at=reach, keep=keep_r, keep_start=keep_start))
+        return _watch(
+            Brief(
+                "anchor_ray",
+                a,
+                robot_of[drive.i],
+                limits=limits,
+                stop_at=reach,
+                keep=keep_r,
+                keep_start=keep_start,
+            )
+        )
     if isinstance(drive, RaysMeet):
-        mine, theirs = (drive.bearing_i, drive.bearing_j) if role == drive.i else (drive.bearing_j, drive.bearing_i)
+        mine, theirs = (
+            (drive.bearing_i, drive.bearing_j) if role == drive.i else (drive.bearing_j, drive.bearing_i)
+        )
         other = robot_of[drive.j if role == drive.i else drive.i]
         w = wrap_angle(theirs + message(other)[FRAME])
-        return _watch(Brief("rays", mine, other, w, **common))
+        return _watch(Brief("rays", mine, other, w, keep=keep_r, keep_start=keep_start))
     raise TypeError(drive)
 
 
@@ -131,9 +144,7 @@ class _Guide:
 
     def __init__(self, b: Brief, start: View, leg: float, limit: float) -> None:
         self.b, self.start, self.leg, self.limit = b, start, leg, limit
-        self.at: dict[int, Vector] = {
-            k: (leg * math.cos(a), leg * math.sin(a)) for k, a in start.items()
-        }
+        self.at: dict[int, Vector] = {k: (leg * math.cos(a), leg * math.sin(a)) for k, a in start.items()}
 
     def update(self, seen: View, d: Vector) -> None:
         for k, a in seen.items():
@@ -197,7 +208,9 @@ def guided_drive(
     w.set_driven(rid, True)
     w.drain_touches()
     odo.start(rid)
-    status, walls, touched = DriveStatus.STUCK, (), ()
+    status = DriveStatus.STUCK
+    walls: tuple[int, ...] = ()
+    touched: tuple[int, ...] = ()
     progress = Progress(R)
     guide = _Guide(b, {k: a for k, a in start.items() if k in b.watch}, h.reach, h.visibility)
     speed = h.robot.max_speed(w.dt)

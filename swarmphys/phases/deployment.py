@@ -186,7 +186,9 @@ class Deployment:
         goal = self.controller.goal(exp.drive, where, heading)
         ideal = goal
         r_p = ep.scn.coverage.placement_noise
-        if r_p > 0.0 and self.homing is None:  # footnote 6: newPlace = targetPlace + N(0, r_p^2 I), the controller misses
+        # footnote 6: newPlace = targetPlace + N(0, r_p^2 I), the controller misses (homing's
+        # misses are its own)
+        if r_p > 0.0 and self.homing is None:
             dx, dy = self.place_rng.normal(0.0, r_p, 2)
             goal = (goal[0] + float(dx), goal[1] + float(dy))
         keep = [where[k] for k in exp.keep]

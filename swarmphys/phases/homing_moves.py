@@ -103,7 +103,12 @@ class HomingMoves:
 
     # -- the push -------------------------------------------------------------------------
     def push(
-        self, movers: list[int], dest: list[int], froms: list[int], drivers: Collection[int], leaving: Collection[int]
+        self,
+        movers: list[int],
+        dest: list[int],
+        froms: list[int],
+        drivers: Collection[int],
+        leaving: Collection[int],
     ) -> dict[int, bool]:
         """Every mover homes on the bearings its predecessor measured in the slot it takes:
         `froms[k]` is the slot movers[k] leaves, `dest[k]` the one it takes; `drivers` are the
@@ -162,4 +167,6 @@ class HomingMoves:
 def _slots(exp: Expansion) -> tuple[int, ...]:
     """The slots the expansion's drive names."""
     d = exp.drive
-    return tuple(x for x in (getattr(d, "i", None), getattr(d, "j", None), getattr(d, "k", None)) if x is not None)
+    return tuple(
+        x for x in (getattr(d, "i", None), getattr(d, "j", None), getattr(d, "k", None)) if x is not None
+    )

@@ -1,0 +1,213 @@
+"""Tests of the homing motion: the visual-homing law of 7.2.2 (algorithms.homing), the closed loop
+through the physics (control.homing), the guided test drives (control.guided), odometry, and
+that the homing path steers by sensing alone."""
+
+from __future__ import annotations
+
+import inspect
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import swarmphys
+from swarmphys.algorithms.homing import determined, frame_rotation, homing_velocity, in_frame
+from swarmphys.bodies.disc import DiscRobot
+from swarmphys.control import guided, homing
+from swarmphys.control.guided import triangulate
+from swarmphys.control.homing import HOMING_TOLERANCE, Homing, HomingGoal
+from swarmphys.scenario import CoverageParams
+from swarmphys.world.physics import World
+from swarmphys.world.sensing import Camera, Odometry
+
+R = 0.25
+R_V = 5.0
+ROOM = [((-10.0, -10.0), (10.0, -10.0)), ((10.0, -10.0), (10.0, 10.0)),
+        ((10.0, 10.0), (-10.0, 10.0)), ((-10.0, 10.0), (-10.0, -10.0))]  # fmt: skip
+# Homing stops when the mean bearing error is below HOMING_TOLERANCE R / r_v (0.02 R / r_v): a
+# landmark at most r_v away is then off by at most 0.02 R in the direction across its sight
+# line, and two sight lines that cross at theta turn that into at most 0.02 R / sin(theta / 2)
+# along either one. Every layout below has its sight lines crossing at 50 degrees or more at
+# the goal: 0.05 R covers it; 0.1 R leaves room for the last step's remainder.
+PLACE_TOLERANCE = 0.1 * R
+
+
+def world_with(landmarks: dict[int, tuple[float, float]], noise: float = 0.0, seed: int = 0):
+    w = World(ROOM, R)
+    disc = DiscRobot(R)
+    for rid, p in landmarks.items():
+        w.add_robot(rid, *disc.build(p, 0.3 * rid))
+    cam = Camera(w, R_V, noise, np.random.default_rng(seed))
+    return w, disc, cam
+
+
+def desired_at(w: World, disc: DiscRobot, cam: Camera, goal, heading: float) -> dict[int, float]:
+    """The bearings a robot with this heading sees at the goal (a probe put there and taken away)."""
+    w.add_robot(99, *disc.build(goal, heading))
+    view = Camera(w, R_V).perceive(99).bearings
+    w.remove_robot(99)
+    return view
+
+
+def home(landmarks, goal, start, heading=0.4, noise=0.0):
+    w, disc, cam = world_with(landmarks, noise)
+    want = desired_at(w, disc, cam, goal, heading)
+    w.add_robot(50, *disc.build(start, heading))
+    h = Homing(w, disc, cam, Odometry(w))
+    end = h.home_all({50: HomingGoal(want, math.atan2(goal[1] - start[1], goal[0] - start[0]) - heading)})[50]
+    return end, math.dist(w.position(50), goal)
+
+
+TWO = {1: (0.0, 3.0), 2: (3.0, 0.0)}
+THREE = {1: (0.0, 3.0), 2: (3.0, 0.0), 3: (-2.5, -2.0)}
+STARTS = [(-3.0, 1.0), (2.0, 2.5), (-1.0, -3.0), (3.5, -2.5), (0.5, 0.5)]
+
+
+@pytest.mark.parametrize("landmarks", [TWO, THREE], ids=["two landmarks", "three landmarks"])
+@pytest.mark.parametrize("start", STARTS)
+def test_homes_to_the_place_from_several_starts(landmarks, start):
+    """A mover homes on the bearings seen at the goal, from starts all round it, and stops
+    within PLACE_TOLERANCE (catches a sign error in the law, a wrong frame, a stop too early)."""
+    end, miss = home(landmarks, (0.0, 0.0), start)
+    assert end.arrived and end.by_landmarks
+    assert miss < PLACE_TOLERANCE
+
+
+def test_collinear_landmarks_cannot_fix_the_goal():
+    """Landmarks on one line through the goal fix no place (7.2.2): `determined` says so and the
+    mover does not claim to have homed by landmarks (catches homing that 'arrives' anywhere on
+    the line)."""
+    assert not determined({1: 0.0, 2: math.pi})
+    assert not determined({1: 0.5, 2: 0.5 + math.pi, 3: 0.5})
+    assert not determined({1: 0.2})
+    assert determined({1: 0.0, 2: math.pi / 2})
+    end, _ = home({1: (-3.0, 0.0), 2: (4.0, 0.0)}, (0.0, 0.0), (1.0, 0.0))
+    assert not end.by_landmarks
+
+
+def test_homing_velocity_points_to_the_goal():
+    """sum_j (u_j - u_j*) has a positive component toward the goal (the cost's descent)."""
+    goal, here = np.array([0.0, 0.0]), np.array([1.0, -0.7])
+    marks = {1: (0.0, 3.0), 2: (3.0, 0.0), 3: (-2.0, -2.0)}
+
+    def bearings(p):
+        return {k: math.atan2(q[1] - p[1], q[0] - p[0]) for k, q in marks.items()}
+
+    (vx, vy), n = homing_velocity(bearings(here), bearings(goal))
+    assert n == 3
+    assert np.dot([vx, vy], goal - here) > 0
+
+
+@given(
+    hi=st.floats(-math.pi, math.pi), hj=st.floats(-math.pi, math.pi),
+    x=st.floats(-5, 5), y=st.floats(-5, 5),
+)  # fmt: skip
+def test_frame_rotation_from_mutual_bearings(hi, hj, x, y):
+    """h_j - h_i follows from the mutual bearings alone (catches a sign or a missing pi)."""
+    if math.hypot(x, y) < 1e-3:
+        return
+    a = math.atan2(y, x)
+    rot = frame_rotation(a - hi, a + math.pi - hj)
+    assert abs(math.remainder(rot - (hj - hi), 2 * math.pi)) < 1e-9
+    # a bearing j measures, turned by it, is the bearing i would measure of the same direction
+    b = in_frame({1: 0.7 - hj}, rot)[1]
+    assert abs(math.remainder(b - (0.7 - hi), 2 * math.pi)) < 1e-9
+
+
+@settings(max_examples=200)
+@given(
+    lx=st.floats(-5, 5), ly=st.floats(-5, 5),
+    px=st.floats(-3, 3), py=st.floats(-3, 3),
+)  # fmt: skip
+def test_triangulate_finds_a_landmark_seen_from_two_places(lx, ly, px, py):
+    """A landmark seen from the start and from here, odometry between: it is where the two sight
+    lines meet, or None when they are too nearly parallel to tell."""
+    if math.hypot(lx, ly) < 0.5 or math.hypot(lx - px, ly - py) < 0.5:
+        return
+    b0, b1 = math.atan2(ly, lx), math.atan2(ly - py, lx - px)
+    x = triangulate(b0, b1, (px, py))
+    if abs(math.sin(b1 - b0)) > math.sin(math.radians(3.0)):
+        assert x is not None and math.dist(x, (lx, ly)) < 1e-6 * (1 + math.hypot(lx, ly))
+    elif x is not None:
+        assert math.dist(x, (lx, ly)) < 1e-3 * (1 + math.hypot(lx, ly)) / math.sin(math.radians(2.0))
+
+
+def test_odometry_is_exact_without_drift_and_errs_by_drift_per_metre():
+    """Odometry measures a drive's displacement in the robot's own frame; its error is about
+    drift x distance (catches a world-frame reading, or drift that does not grow with distance)."""
+    errs = []
+    for seed in range(200):
+        w = World(ROOM, R)
+        w.add_robot(1, *DiscRobot(R).build((0.0, 0.0), 1.0))
+        odo = Odometry(w, 0.0 if seed == 0 else 0.05, np.random.default_rng(seed))
+        odo.start(1)
+        w.set_driven(1, True)
+        for _ in range(20):
+            w.set_velocity(1, 0.5 / w.dt * 0.1, 0.0)
+            w.step()
+            odo.update(1)
+        dx, dy = odo.displacement(1)
+        truth = w.position(1)
+        own = (
+            math.cos(-1.0) * truth[0] - math.sin(-1.0) * truth[1],
+            math.sin(-1.0) * truth[0] + math.cos(-1.0) * truth[1],
+        )
+        e = math.dist((dx, dy), own) / math.hypot(*truth)
+        if seed == 0:
+            assert e < 1e-12
+        else:
+            errs.append(e)
+    # scale and turn errors each N(0, 0.05^2): |error| / distance has mean 0.05 sqrt(pi / 2)
+    assert 0.8 * 0.0627 < float(np.mean(errs)) < 1.2 * 0.0627
+
+
+HOMING_SOURCES = [Path(inspect.getfile(m)) for m in (homing, guided)]
+
+
+def test_the_homing_path_reads_no_body_position_in_its_source():
+    """Grep-able: the homing controller and the guided drives never ask the world where a body is
+    (no .position( / .velocity( / slot_pos / goal_point): the camera, the odometry and the wheels
+    are their only way to the world."""
+    for path in HOMING_SOURCES:
+        code = "\n".join(line for line in path.read_text().splitlines() if not line.lstrip().startswith("#"))
+        for banned in (r"\.position\(", r"\.velocity\(", r"slot_pos", r"goal_point", r"_bodies"):
+            assert not re.search(banned, code), f"{path.name} uses {banned}"
+
+
+def test_the_homing_path_reads_no_body_position_when_it_runs(monkeypatch):
+    """At run time: during homing, World.position is called only from world/ (the sensors)."""
+    callers: set[str] = set()
+    real = World.position
+
+    def spy(self, rid):
+        callers.add(Path(inspect.stack()[1].filename).parent.name)
+        return real(self, rid)
+
+    monkeypatch.setattr(World, "position", spy)
+    end, _ = home(THREE, (0.0, 0.0), (-3.0, 1.0))
+    assert end.arrived
+    callers.discard("unit")  # this test's own set-up and check
+    assert callers == {"world"}
+
+
+def test_ideal_is_the_default_motion():
+    """The stand-in stays the default: scenario files without the key run as before."""
+    assert CoverageParams().motion == "ideal"
+    assert CoverageParams().odometry_drift == 0.0
+
+
+@pytest.mark.parametrize("rules", ["swarmphys", "thesis"])
+def test_a_homing_run_covers_the_default_room(rules):
+    """A whole run of the default room in homing mode covers it with the ideal's robots (within
+    one under the thesis rules), every placement near the ideal's (catches a homing path that
+    completes only by luck, or misplaces robots)."""
+    ideal = swarmphys.run_coverage(swarmphys.load_scenario("rect-25x20", rules=rules)).metrics
+    m = swarmphys.run_coverage(swarmphys.load_scenario("rect-25x20", rules=rules, motion="homing")).metrics
+    assert m["complete"] and m["coverage_fraction"] >= 0.99
+    assert abs(m["robots"] - ideal["robots"]) <= (0 if rules == "swarmphys" else 1)
+    assert m["placement_error_mean"] < 0.1 * R
+    assert "placement_error_mean" not in ideal
