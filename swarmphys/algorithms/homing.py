@@ -30,8 +30,9 @@ __all__ = [
 Vector = tuple[float, float]
 
 # Two landmarks whose desired bearings differ by less than this (or by less than this from pi)
-# are collinear with the goal: the bearings do not fix the goal along that line (rad, 5 degrees).
-MIN_SPREAD = math.radians(5.0)
+# are collinear with the goal for homing: the bearings fix the goal along that line only to
+# 1 / sin(spread) times their error, about 4 times at 15 degrees (rad).
+MIN_SPREAD = math.radians(15.0)
 
 
 def unit(a: float) -> Vector:

@@ -24,7 +24,7 @@ from swarmphys.control.rules import BLOCKED, PUSH_STALL_STEPS, RELEASE_DISTANCE,
 from swarmphys.world.physics import World
 from swarmphys.world.sensing import Camera, Motors, Odometry
 
-__all__ = ["HOMING_GAIN_LENGTH", "HOMING_TOLERANCE", "Homing", "HomingGoal"]
+__all__ = ["HOMING_GAIN_LENGTH", "HOMING_MAX_GAIN", "HOMING_TOLERANCE", "Homing", "HomingEnd", "HomingGoal"]
 
 Vector = tuple[float, float]
 
@@ -36,6 +36,9 @@ HOMING_TOLERANCE = 0.02
 # The length (times r_v) that turns a bearing error into a step: a landmark this far off moves
 # by the error times this length when the gain is 1 (the gain halves when an error grows).
 HOMING_GAIN_LENGTH = 0.5
+# The adaptive gain (7.2.2's "adaptive gain scaling"): it grows by a quarter each step the error
+# falls, up to this, and halves each step it grows.
+HOMING_MAX_GAIN = 4.0
 
 
 @dataclass(frozen=True)
@@ -49,6 +52,7 @@ class HomingGoal:
     heading: float
     length: float | None = None
     turn: float = 0.0
+    reckon_first: bool = False  # dead-reckon the length first, then home (a way odometry knows)
 
 
 @dataclass(frozen=True)
@@ -163,18 +167,24 @@ class Homing(Mover):
         seen = self.camera.look(rid, goal.desired.keys()).bearings
         usable = {k: goal.desired[k] for k in seen}
         speed = self.robot.max_speed(self.world.dt)
+        if goal.reckon_first and goal.length is not None:
+            u = unit(goal.heading)
+            dx, dy = self.odometry.displacement(rid)
+            if goal.length - (dx * u[0] + dy * u[1]) > self.robot.radius:
+                usable = {}  # most of the way by odometry; the last radius by homing
         if determined(usable):  # 7.2.2: two landmarks not collinear with the goal
             tr.by_landmarks = True
             (vx, vy), n = homing_velocity(seen, usable)
             err = math.hypot(vx, vy) / n
             if err < self.tolerance_for(n):
                 return True
-            tr.gain = tr.gain * 0.5 if err > tr.last else min(1.0, tr.gain * 1.25)
+            tr.gain = tr.gain * 0.5 if err > tr.last else min(HOMING_MAX_GAIN, tr.gain * 1.25)
             tr.last = err
             step = min(speed * self.world.dt, tr.gain * err * self.length_scale)
             scale = step / (self.world.dt * math.hypot(vx, vy))
             v = (vx * scale, vy * scale)
-            tr.progress.update(err * self.length_scale)
+            # progress is relative: a homing robot slows as it converges (5 % less error is progress)
+            tr.progress.update(math.log(err) * self.robot.radius)
         else:  # dead reckoning along the goal's bearing for the remembered length
             u = unit(goal.heading)
             dx, dy = self.odometry.displacement(rid)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from swarmphys.algorithms.homing import frame_rotation, in_frame
 from swarmphys.algorithms.items import Expansion
 from swarmphys.control.guided import FRAME, brief_for, guided_drive
-from swarmphys.control.homing import Homing, HomingGoal
+from swarmphys.control.homing import Homing, HomingEnd, HomingGoal
 from swarmphys.control.result import DriveResult
 from swarmphys.phases.episode import Episode
 
@@ -30,14 +30,13 @@ Point = tuple[float, float]
 
 @dataclass(frozen=True)
 class StartView:
-    """What a driver and the robot that will take its slot saw of each other and of the others
-    when the driver set off (the push reads them once the driver has gone)."""
+    """What a driver and the robots around it saw of each other when it set off (a push reads
+    it once the driver has gone): the driver's view, and for each robot that saw it then, its
+    bearing of the driver and how the driver's frame was turned from its own."""
 
-    driver: int
     view: dict[int, float]  # the driver's view, by robot id
-    follower: int | None  # the robot behind it on the path (or the base robot)
-    to_driver: float  # the follower's bearing of the driver
-    rotation: float  # the driver's frame against the follower's (h_driver - h_follower)
+    to_driver: dict[int, float]  # robot -> its bearing of the driver
+    rotation: dict[int, float]  # robot -> h_driver - h_robot
 
 
 class HomingMoves:
@@ -50,6 +49,8 @@ class HomingMoves:
         self.dead_reckoned = 0  # push movers whose landmarks did not fix their goal
         self.starts: dict[int, StartView] = {}  # driver -> what it and its follower saw when it set off
         self.set_off: dict[int, dict[int, float]] = {}  # driver -> its view where it set off
+        self.launched: dict[int, int] = {}  # a robot that left a base station -> its base robot
+        self.lost = 0  # push movers that knew nothing of their goal and stayed
 
     # -- messages -------------------------------------------------------------------------
     def _view(self, rid: int) -> dict[int, float]:
@@ -66,6 +67,7 @@ class HomingMoves:
         """A robot leaves a base station in the base robot's frame (the base launches it so)."""
         w = self.episode.world
         w.set_angle(newcomer, w.angle(base_robot))
+        self.launched[newcomer] = base_robot
 
     # -- the test drive -------------------------------------------------------------------
     def test_drive(self, exp: Expansion, driver: int, keep_all: bool, from_base: bool) -> DriveResult:
@@ -76,15 +78,16 @@ class HomingMoves:
         robot_of[role] = ep.robot_at[role] if from_base else driver
         own = self._view(driver)
         self.set_off[driver] = own
-        follower = ep.robot_at[exp.path[-2]] if len(exp.path) > 1 else None
-        if follower is not None:
-            seen = self._view(follower)
-            self.starts[driver] = StartView(
-                driver, own, follower, seen.get(driver, 0.0), self._rotation(follower, seen, driver, own)
-            )
+        around = [o for o in own if o in ep.slot_of and o not in ep.dead]
+        views = {o: self._view(o) for o in around}
+        self.starts[driver] = StartView(
+            own,
+            {o: v[driver] for o, v in views.items() if driver in v},
+            {o: self._rotation(o, v, driver, own) for o, v in views.items() if driver in v},
+        )
 
         def message(other: int) -> dict[int, float]:
-            theirs = self._view(other)
+            theirs = views[other] if other in views else self._view(other)
             rot = self._rotation(driver, own, other, theirs)
             return {**in_frame(theirs, rot), FRAME: rot}
 
@@ -98,7 +101,7 @@ class HomingMoves:
         start = self.set_off.pop(driver, {})
         dx, dy = self.homing.last_displacement.pop(driver, (0.0, 0.0))
         still = {k: b for k, b in start.items() if k not in moved and k in self.episode.slot_of}
-        goal = HomingGoal(still, math.atan2(-dy, -dx), math.hypot(dx, dy))
+        goal = HomingGoal(still, math.atan2(-dy, -dx), math.hypot(dx, dy), reckon_first=True)
         return self.homing.home_all({driver: goal})[driver].arrived
 
     # -- the push -------------------------------------------------------------------------
@@ -120,8 +123,16 @@ class HomingMoves:
         goals: dict[int, HomingGoal] = {}
         for r, d, f in zip(movers, dest, froms, strict=True):
             q = ahead[d]
-            goals[r] = self._goal(r, q, moving | {r, q}, self.lengths.get(frozenset((f, d))))
+            goal = self._goal(r, q, moving | {r, q}, self.lengths.get(frozenset((f, d))))
+            if goal is None:
+                self.lost += 1
+            else:
+                goals[r] = goal
         ends = self.homing.home_all(goals, leaving)
+        for r in set(movers) - goals.keys():  # it knows nothing of its goal: it stays
+            ends[r] = HomingEnd(False, False, 0.0)
+            if r in leaving:
+                self.homing.release_by_odometry(r, force=True)
         for r, d, f in zip(movers, dest, froms, strict=True):
             self.dead_reckoned += not ends[r].by_landmarks
             if ends[r].arrived:
@@ -130,19 +141,25 @@ class HomingMoves:
         self.starts.clear()
         return {r: e.arrived for r, e in ends.items()}
 
-    def _goal(self, r: int, q: int, exclude: set[int], length: float | None) -> HomingGoal:
+    def _goal(self, r: int, q: int, exclude: set[int], length: float | None) -> HomingGoal | None:
         """Mover r's goal: predecessor q's view (now, or when it set off as a driver), turned
-        into r's frame; landmarks are robots that stand still and hold a slot."""
+        into r's frame; landmarks are robots that stand still and hold a slot. None when r and q
+        did not see each other: r cannot turn q's bearings into its own frame."""
         ep = self.episode
         mine = self._view(r)
         start = self.starts.get(q)
-        if start is not None:  # q test-drove this step: r is the robot behind it (or a newcomer
-            theirs = start.view  # launched in the base robot's frame, which was behind it)
-            rot, heading = start.rotation, start.to_driver
+        if start is not None:  # q test-drove this step: r saw it set off (or r's base robot did)
+            theirs = start.view
+            who = r if r in start.rotation else self.launched.get(r, r)
+            if who not in start.rotation:
+                return None
+            rot, heading = start.rotation[who], start.to_driver[who]
         else:
             theirs = self._view(q)
+            if q not in mine or r not in theirs:
+                return None
             rot = self._rotation(r, mine, q, theirs)
-            heading = mine.get(q, 0.0)
+            heading = mine[q]
         landmarks = {
             k: b for k, b in theirs.items() if k not in exclude and k in ep.slot_of and k not in ep.dead
         }
@@ -161,6 +178,7 @@ class HomingMoves:
             "placement_error_max": round(max(errs), 6) if errs else 0.0,
             "placements_measured": len(errs),
             "dead_reckoned": self.dead_reckoned,
+            "homing_lost": self.lost,
         }
 
 

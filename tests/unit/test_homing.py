@@ -19,7 +19,7 @@ from swarmphys.algorithms.homing import determined, frame_rotation, homing_veloc
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control import guided, homing
 from swarmphys.control.guided import triangulate
-from swarmphys.control.homing import HOMING_TOLERANCE, Homing, HomingGoal
+from swarmphys.control.homing import Homing, HomingGoal
 from swarmphys.scenario import CoverageParams
 from swarmphys.world.physics import World
 from swarmphys.world.sensing import Camera, Odometry
