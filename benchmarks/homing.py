@@ -71,9 +71,8 @@ def compare(names: list[str], rules: str, jobs: int) -> None:
     for name, ms in got.items():
         i, h = ms["ideal"], ms["homing"]
         ok = "yes" if h["complete"] or not i["complete"] else "NO"
-        print(
-            f"| {name} | {ok} | {h['robots'] / i['robots']:.3f} | {h['physics_steps'] / i['physics_steps']:.2f} |"
-        )
+        ratio = h["physics_steps"] / i["physics_steps"]
+        print(f"| {name} | {ok} | {h['robots'] / i['robots']:.3f} | {ratio:.2f} |")
 
 
 NOISES: list[tuple[str, dict[str, Any]]] = [
@@ -119,7 +118,8 @@ def noise(names: list[str], seeds: int, jobs: int) -> None:
                 cov = [x["coverage_fraction"] for x in ms]
                 print(
                     f"| {name} | {label} | {sum(x['complete'] for x in ms)}/{len(ms)} | "
-                    f"{sum(cov) / len(cov):.4f} | {min(cov):.4f} | {sum(x['robots'] for x in ms) / len(ms):.1f} | "
+                    f"{sum(cov) / len(cov):.4f} | {min(cov):.4f} | "
+                    f"{sum(x['robots'] for x in ms) / len(ms):.1f} | "
                     f"{sum(x['physics_steps'] for x in ms) / len(ms):.0f} | {err_s} |",
                     flush=True,
                 )
