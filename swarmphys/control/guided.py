@@ -144,14 +144,22 @@ class _Guide:
 
     def __init__(self, b: Brief, start: View, leg: float, limit: float) -> None:
         self.b, self.start, self.leg, self.limit = b, start, leg, limit
+        self._sums: dict[int, tuple[float, float, float]] = {}
         self.at: dict[int, Vector] = {k: (leg * math.cos(a), leg * math.sin(a)) for k, a in start.items()}
 
     def update(self, seen: View, d: Vector) -> None:
+        """Add this step's sightings: each landmark's place is the mean of its triangulations,
+        weighted by sin^2 of the angle its two sight lines cross at (bearing noise moves a
+        triangulation by about its error over that sine, so wide angles count most)."""
         for k, a in seen.items():
             if k in self.start:
                 x = triangulate(self.start[k], a, d)
                 if x is not None:
-                    self.at[k] = x
+                    wgt = math.sin(a - self.start[k]) ** 2
+                    sx, sy, sw = self._sums.get(k, (0.0, 0.0, 0.0))
+                    self._sums[k] = (sx + wgt * x[0], sy + wgt * x[1], sw + wgt)
+                    sx, sy, sw = self._sums[k]
+                    self.at[k] = (sx / sw, sy / sw)
 
     def target(self) -> Vector:
         """The goal in the odometry frame (the rule of the Brief's kind)."""

@@ -20,7 +20,7 @@ from swarmphys.algorithms.homing import frame_rotation, in_frame
 from swarmphys.algorithms.items import Expansion
 from swarmphys.control.guided import FRAME, brief_for, guided_drive
 from swarmphys.control.homing import Homing, HomingEnd, HomingGoal
-from swarmphys.control.result import DriveResult
+from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.phases.episode import Episode
 
 __all__ = ["HomingMoves", "StartView"]
@@ -91,7 +91,10 @@ class HomingMoves:
             rot = self._rotation(driver, own, other, theirs)
             return {**in_frame(theirs, rot), FRAME: rot}
 
-        brief = brief_for(exp.drive, role, driver, robot_of, own, message, exp.keep, self.homing.reach)
+        try:
+            brief = brief_for(exp.drive, role, driver, robot_of, own, message, exp.keep, self.homing.reach)
+        except KeyError:  # it does not see a robot its drive is defined by (a link the planner
+            return DriveResult(DriveStatus.STUCK, 0.0, ())  # still has): it cannot set off
         return guided_drive(self.homing, driver, brief, own, keep_all, leaving=from_base)
 
     def go_back(self, driver: int, moved: Collection[int] = ()) -> bool:
