@@ -1,0 +1,193 @@
+"""The coverage phase's moves under the homing motion (7.2.2 closed): what robots tell each other
+so that a mover can steer by its own camera, and the ground-truth record of how far each homing
+placement ended from where the ideal controller would have put it.
+
+Messages carry bearings only: a robot's view (ids and bearings in its own frame) and, with the
+mutual bearings of sender and receiver, how the sender's frame is turned from the receiver's
+(`algorithms.homing.frame_rotation`). Slots keep, as their robots' memory, the length odometry
+measured the last time a robot came along a link (for places the landmarks do not fix).
+The truth (`slot_pos`, `world.position`) is read here only for the placement-error record and
+the state's bookkeeping, never to steer.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Collection, Mapping
+from dataclasses import dataclass
+
+from swarmphys.algorithms.homing import frame_rotation, in_frame
+from swarmphys.algorithms.items import Expansion
+from swarmphys.control.guided import FRAME, brief_for, guided_drive
+from swarmphys.control.homing import Homing, HomingEnd, HomingGoal
+from swarmphys.control.result import DriveResult, DriveStatus
+from swarmphys.phases.episode import Episode
+
+__all__ = ["HomingMoves", "StartView"]
+
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class StartView:
+    """What a driver and the robots around it saw of each other when it set off (a push reads
+    it once the driver has gone): the driver's view, and for each robot that saw it then, its
+    bearing of the driver and how the driver's frame was turned from its own."""
+
+    view: dict[int, float]  # the driver's view, by robot id
+    to_driver: dict[int, float]  # robot -> its bearing of the driver
+    rotation: dict[int, float]  # robot -> h_driver - h_robot
+
+
+class HomingMoves:
+    """Test drives, pushes and returns of one episode, steered by homing."""
+
+    def __init__(self, episode: Episode, homing: Homing) -> None:
+        self.episode, self.homing = episode, homing
+        self.lengths: dict[frozenset[int], float] = {}  # link -> the length odometry last measured
+        self.errors: list[float] = []  # ground truth: each placement's distance from the ideal's
+        self.dead_reckoned = 0  # push movers whose landmarks did not fix their goal
+        self.starts: dict[int, StartView] = {}  # driver -> what it and its follower saw when it set off
+        self.set_off: dict[int, dict[int, float]] = {}  # driver -> its view where it set off
+        self.launched: dict[int, int] = {}  # a robot that left a base station -> its base robot
+        self.lost = 0  # push movers that knew nothing of their goal and stayed
+
+    # -- messages -------------------------------------------------------------------------
+    def _view(self, rid: int) -> dict[int, float]:
+        return dict(self.episode.camera.perceive(rid).bearings)
+
+    def _rotation(self, me: int, mine: Mapping[int, float], other: int, theirs: Mapping[int, float]) -> float:
+        """The other's frame against mine from our mutual bearings (0 when we cannot see each
+        other: a newcomer leaving a base station is launched in the base robot's frame)."""
+        if other in mine and me in theirs:
+            return frame_rotation(mine[other], theirs[me])
+        return 0.0
+
+    def launch(self, newcomer: int, base_robot: int) -> None:
+        """A robot leaves a base station in the base robot's frame (the base launches it so)."""
+        w = self.episode.world
+        w.set_angle(newcomer, w.angle(base_robot))
+        self.launched[newcomer] = base_robot
+
+    # -- the test drive -------------------------------------------------------------------
+    def test_drive(self, exp: Expansion, driver: int, keep_all: bool, from_base: bool) -> DriveResult:
+        """Steer the test drive by the planner's bearings and the driver's camera (`guided`)."""
+        ep = self.episode
+        role = exp.path[-1]
+        robot_of = {s: ep.robot_at[s] for s in (*exp.keep, *_slots(exp)) if s in ep.robot_at}
+        robot_of[role] = ep.robot_at[role] if from_base else driver
+        own = self._view(driver)
+        self.set_off[driver] = own
+        around = [o for o in own if o in ep.slot_of and o not in ep.dead]
+        views = {o: self._view(o) for o in around}
+        self.starts[driver] = StartView(
+            own,
+            {o: v[driver] for o, v in views.items() if driver in v},
+            {o: self._rotation(o, v, driver, own) for o, v in views.items() if driver in v},
+        )
+
+        def message(other: int) -> dict[int, float]:
+            theirs = views[other] if other in views else self._view(other)
+            rot = self._rotation(driver, own, other, theirs)
+            return {**in_frame(theirs, rot), FRAME: rot}
+
+        try:
+            brief = brief_for(exp.drive, role, driver, robot_of, own, message, exp.keep, self.homing.reach)
+        except KeyError:  # it does not see a robot its drive is defined by (a link the planner
+            return DriveResult(DriveStatus.STUCK, 0.0, ())  # still has): it cannot set off
+        return guided_drive(self.homing, driver, brief, own, keep_all, leaving=from_base)
+
+    def go_back(self, driver: int, moved: Collection[int] = ()) -> bool:
+        """A rejected driver returns to where it set off: back along its way by odometry, then
+        homing on the bearings it saw there (`moved`: robots that have moved since). True if it
+        got there."""
+        start = self.set_off.pop(driver, {})
+        dx, dy = self.homing.last_displacement.pop(driver, (0.0, 0.0))
+        still = {k: b for k, b in start.items() if k not in moved and k in self.episode.slot_of}
+        goal = HomingGoal(still, math.atan2(-dy, -dx), math.hypot(dx, dy), reckon_first=True)
+        return self.homing.home_all({driver: goal})[driver].arrived
+
+    # -- the push -------------------------------------------------------------------------
+    def push(
+        self,
+        movers: list[int],
+        dest: list[int],
+        froms: list[int],
+        drivers: Collection[int],
+        leaving: Collection[int],
+    ) -> dict[int, bool]:
+        """Every mover homes on the bearings its predecessor measured in the slot it takes:
+        `froms[k]` is the slot movers[k] leaves, `dest[k]` the one it takes; `drivers` are the
+        robots that test-drove this step (their views are those of when they set off)."""
+        ep = self.episode
+        moving = set(movers) | set(drivers)
+        ahead = {d: ep.robot_at[d] for d in dest}
+        truth = {r: ep.slot_pos[d] for r, d in zip(movers, dest, strict=True)}  # for the record only
+        goals: dict[int, HomingGoal] = {}
+        for r, d, f in zip(movers, dest, froms, strict=True):
+            q = ahead[d]
+            goal = self._goal(r, q, moving | {r, q}, self.lengths.get(frozenset((f, d))))
+            if goal is None:
+                self.lost += 1
+            else:
+                goals[r] = goal
+        ends = self.homing.home_all(goals, leaving)
+        for r in set(movers) - goals.keys():  # it knows nothing of its goal: it stays
+            ends[r] = HomingEnd(False, False, 0.0)
+            if r in leaving:
+                self.homing.release_by_odometry(r, force=True)
+        for r, d, f in zip(movers, dest, froms, strict=True):
+            self.dead_reckoned += not ends[r].by_landmarks
+            if ends[r].arrived:
+                self.lengths[frozenset((f, d))] = ends[r].travelled
+            self.errors.append(math.dist(ep.world.position(r), truth[r]))
+        self.starts.clear()
+        return {r: e.arrived for r, e in ends.items()}
+
+    def _goal(self, r: int, q: int, exclude: set[int], length: float | None) -> HomingGoal | None:
+        """Mover r's goal: predecessor q's view (now, or when it set off as a driver), turned
+        into r's frame; landmarks are robots that stand still and hold a slot. None when r and q
+        did not see each other: r cannot turn q's bearings into its own frame."""
+        ep = self.episode
+        mine = self._view(r)
+        start = self.starts.get(q)
+        if start is not None:  # q test-drove this step: r saw it set off (or r's base robot did)
+            theirs = start.view
+            who = r if r in start.rotation else self.launched.get(r, r)
+            if who not in start.rotation:
+                return None
+            rot, heading = start.rotation[who], start.to_driver[who]
+        else:
+            theirs = self._view(q)
+            if q not in mine or r not in theirs:
+                return None
+            rot = self._rotation(r, mine, q, theirs)
+            heading = mine[q]
+        landmarks = {
+            k: b for k, b in theirs.items() if k not in exclude and k in ep.slot_of and k not in ep.dead
+        }
+        return HomingGoal(in_frame(landmarks, rot), heading, length, rot)
+
+    def record(self, where: Point, ideal: Point) -> None:
+        """Ground truth: a homing placement ended at `where`; the ideal controller's was `ideal`."""
+        self.errors.append(math.dist(where, ideal))
+
+    def figures(self) -> dict[str, float | int]:
+        """The state's homing figures: placement error against the ideal (mean, max, count)
+        and the push movers that went by dead reckoning."""
+        errs = self.errors
+        return {
+            "placement_error_mean": round(sum(errs) / len(errs), 6) if errs else 0.0,
+            "placement_error_max": round(max(errs), 6) if errs else 0.0,
+            "placements_measured": len(errs),
+            "dead_reckoned": self.dead_reckoned,
+            "homing_lost": self.lost,
+        }
+
+
+def _slots(exp: Expansion) -> tuple[int, ...]:
+    """The slots the expansion's drive names."""
+    d = exp.drive
+    return tuple(
+        x for x in (getattr(d, "i", None), getattr(d, "j", None), getattr(d, "k", None)) if x is not None
+    )
