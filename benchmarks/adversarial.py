@@ -63,7 +63,7 @@ def run_case(name: str, timeout: float) -> tuple[float, int | str, str]:
         )
         if name.startswith("Ctrl-C"):
             deadline = time.monotonic() + 120
-            while not any(Path(d).glob("v.mp4*")) and time.monotonic() < deadline:
+            while not any(Path(d).glob("v.*")) and time.monotonic() < deadline:
                 time.sleep(0.2)
             time.sleep(3.0)
             proc.send_signal(signal.SIGINT)
@@ -74,10 +74,11 @@ def run_case(name: str, timeout: float) -> tuple[float, int | str, str]:
             out, err = proc.communicate()
             return time.perf_counter() - t0, "timeout", ""
         wall = time.perf_counter() - t0
-        lines = [
-            ln for ln in (out + err).splitlines() if ln.strip() and "cycles/s" not in ln and "it/s" not in ln
+        # the summary line (stdout) when there is one, else the last message on stderr
+        said = [ln for ln in out.splitlines() if ln.strip()] or [
+            ln for ln in err.replace("\r", "\n").splitlines() if ln.strip() and not ln.startswith("coverage:")
         ]
-        last = lines[-1] if lines else ""
+        last = said[-1] if said else ""
         if name.startswith("Ctrl-C"):
             kept = [p.name for p in sorted(Path(d).iterdir())]
             last += f"  [files: {', '.join(kept)}]"

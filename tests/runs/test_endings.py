@@ -140,7 +140,7 @@ def test_sigint_keeps_a_valid_state_and_a_playable_video(tmp_path: Path) -> None
         text=True,
     )
     deadline = time.monotonic() + 60
-    while not any(tmp_path.glob("v.mp4*")) and time.monotonic() < deadline:  # the video has begun
+    while not any(tmp_path.glob("v.*")) and time.monotonic() < deadline:  # the video (its temp) has begun
         time.sleep(0.2)
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
