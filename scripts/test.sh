@@ -14,4 +14,6 @@ echo "== ruff format --check" >&2
 echo "== mypy" >&2
 "$BIN/mypy"
 echo "== pytest" >&2
-exec "$BIN/python" -m pytest "$@"
+# Whole runs in parallel, one test file per worker (a file's runs share one cache): -n auto is a
+# worker per core.
+exec "$BIN/python" -m pytest -n auto --dist loadfile "$@"

@@ -16,13 +16,10 @@ import imageio
 import pytest
 
 import swarmphys
-from swarmphys import bundled_scenarios, run_coverage
+from swarmphys import run_coverage
 from swarmphys.cli import main
-from swarmphys.cli.summary import certificate_clause, summary_line
+from swarmphys.cli.summary import summary_line
 from swarmphys.scenario import load_scenario
-from tests.runs.shared import cached_run
-
-REAL_MAPS = ("gdc-3ne", "aws-hospital", "ipa-apartment", "aws-bookstore")
 
 
 def test_all_robots_failing_is_not_an_empty_fence() -> None:
@@ -67,19 +64,6 @@ def test_the_default_budget_follows_the_floor() -> None:
     assert budget_for(cov, 3).max_robots == 100
     assert budget_for(cov, 2000).max_robots == 20000
     assert budget_for(cov, 23).max_cycles == 20 * 230 + 100
-
-
-@pytest.mark.parametrize("name", sorted(n for n in bundled_scenarios() if n not in REAL_MAPS))
-def test_the_certificate_is_claimed_only_where_coverage_is_measured_complete(name: str) -> None:
-    """Mistake caught: "no coverage hole" said of a run whose measured coverage missed the goal
-    (one robot in a large room has b0 = 1, b1 = 0 too)."""
-    m = cached_run(name).metrics  # the coverage phase's figures (events run after them)
-    clause = certificate_clause(m) or ""
-    covered = m.get("coverage_reachable", m["coverage_fraction"])
-    if clause.endswith("no coverage hole"):
-        assert m["complete"] and covered >= 0.99, (name, covered)
-    if not m["complete"]:
-        assert "no certificate" in clause
 
 
 def test_no_certificate_for_a_lone_base() -> None:

@@ -11,8 +11,9 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from swarmphys import load_scenario, run_coverage
+from swarmphys import bundled_scenarios, load_scenario, run_coverage
 from swarmphys.analysis.metrics import all_inside, free_space, min_pair_gap, wall_distances
+from swarmphys.cli.summary import certificate_clause
 from swarmphys.phases.coverage import CoveragePhase, assess
 from swarmphys.phases.results import CoverageResult
 from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
@@ -319,3 +320,20 @@ def test_two_rooms_with_a_base_each_are_connected() -> None:
     parts = _components(at, lambda a, b: math.dist(at[a], at[b]) < 2.0 and (at[a][0] < 8) == (at[b][0] < 8))
     assert len(parts) == 2 and all(len(p) > 5 for p in parts)
     assert result.metrics["connected"] and result.metrics["complete"]
+
+
+# The certificate against measured coverage, on the same runs as the tests above (one cache).
+REAL_MAPS = ("gdc-3ne", "aws-hospital", "ipa-apartment", "aws-bookstore")
+
+
+@pytest.mark.parametrize("name", sorted(n for n in bundled_scenarios() if n not in REAL_MAPS))
+def test_the_certificate_is_claimed_only_where_coverage_is_measured_complete(name: str) -> None:
+    """Mistake caught: "no coverage hole" said of a run whose measured coverage missed the goal
+    (one robot in a large room has b0 = 1, b1 = 0 too)."""
+    m = cached_run(name).metrics  # the coverage phase's figures (events run after them)
+    clause = certificate_clause(m) or ""
+    covered = m.get("coverage_reachable", m["coverage_fraction"])
+    if clause.endswith("no coverage hole"):
+        assert m["complete"] and covered >= 0.99, (name, covered)
+    if not m["complete"]:
+        assert "no certificate" in clause
