@@ -4,11 +4,15 @@ Fig. 10.1 and beside the pillar of Fig. 10.5, and localisation error against sen
     .venv/bin/python benchmarks/dispatch.py            # both tables, about a minute on 2 cores
     .venv/bin/python benchmarks/dispatch.py --groups   # only the group-size table
     .venv/bin/python benchmarks/dispatch.py --noise --seeds 10
+    .venv/bin/python benchmarks/dispatch.py --arena    # only the pillared arena, about a minute
 
 Table 1 runs the bundled scenarios `event-25x20` and `event-pillar` with [dispatch] max_robots
 = M, under both coverage rule sets, with routing (ours) and, for the pillar, without it (the
 thesis: straight at the targets). Table 2 runs `event-25x20` (M = 6) over seeds 1..N for each
 bearing / intensity noise level and reports how far the localised poses are from the truth.
+Table 3 (--arena) imports the pillared arena of tests/floors/maps.py (a 5 x 5 m occupancy map,
+nine round pillars 0.3 m across with gaps of 0.5 m; R = 0.105, r_v = 1) and runs one fire at
+each of its ten positions between the pillars, a group of up to six.
 """
 
 from __future__ import annotations
@@ -18,11 +22,13 @@ import math
 import sys
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
-from swarmphys import load_scenario, run_coverage
-from swarmphys.scenario.spec import Scenario
+from swarmphys import import_map, load_scenario, run_coverage
+from swarmphys.scenario.spec import EventSpec, Scenario
+from tests.floors.maps import ARENA_EVENTS, pillared_arena
 
 THESIS_LINKS = {3: 7, 5: 5, 6: 1}  # Figs. 10.2-10.4: links left for a triangle, pentagon, hexagon
 
@@ -85,12 +91,54 @@ def noise(seeds: int) -> str:
     return "\n".join(lines)
 
 
+ARENA_FIRE = {"lam": 2.0, "threshold": 0.1}  # support radius 1.05 m: about six robots sense it
+
+
+def arena() -> str:
+    """Table 3: every car of each of the arena's ten fires, reached or not, and why not."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        made = import_map(pillared_arena(Path(tmp)), radius=0.105, visibility=1.0)
+    base = made.scenario
+    lines = [
+        f"(pillar vertices: {', '.join(str(len(o)) for o in base.obstacles)})",
+        "",
+        "| fire | group | cars reached | wall touches | targets moved | cars routed | straight (no route) "
+        "| left over (m) | why not reached |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    total = reached = 0
+    for at in ARENA_EVENTS:
+        scn = replace(base, events=(EventSpec(at, **ARENA_FIRE),))
+        (e,) = run_coverage(scn).dispatch["events"]
+        cars = len(e["reached"])
+        ok = sum(e["reached"].values())
+        total, reached = total + cars, reached + ok
+        short = [f"{d:.2f}" for r, d in e.get("final_distance", {}).items() if not e["reached"][r]]
+        why = "; ".join(f"{r}: {w}" for r, w in e.get("unreached", {}).items())
+        if e["status"] != "dispatched":
+            why = f"{e['status']} {why}".strip()
+        lines.append(
+            f"| ({at[0]:g}, {at[1]:g}) | {len(e['robots'])} | {ok}/{cars} "
+            f"| {sum(e.get('wall_touches', {}).values())} | {len(e.get('targets_moved', {}))} "
+            f"| {sum(1 for r in e.get('routes', {}).values() if r)} | {len(e.get('direct', []))} "
+            f"| {', '.join(short)} | {why} |"
+        )
+    lines.append(f"| all | | **{reached}/{total}** | | | | | | |")
+    return "\n".join(lines)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--groups", action="store_true", help="only the group-size table")
     ap.add_argument("--noise", action="store_true", help="only the noise table")
+    ap.add_argument("--arena", action="store_true", help="only the pillared arena's table")
     ap.add_argument("--seeds", type=int, default=10, help="seeds per noise level (default 10)")
     a = ap.parse_args()
+    if a.arena:
+        print(arena())
+        return 0
     both = not (a.groups or a.noise)
     t0 = time.perf_counter()
     if a.groups or both:

@@ -43,6 +43,8 @@ def _comment(src: str, a: argparse.Namespace, made: MapImport) -> str:
     ):
         if value is not None:
             opts.append(f"{flag} {value:g}")
+    if a.despeckle is not None:
+        opts.append(f"--despeckle {a.despeckle}")
     return "\n".join(
         [
             f"Imported from the ROS map {src} by `swarmphys import-map {src} {' '.join(opts)}`.",

@@ -32,7 +32,7 @@ __all__ = [
 VIEW_DRIVER_ENV = "SWARMPHYS_VIEW_DRIVER"  # names the window's SDL driver, skipping the display check
 
 # The options of add_map_options, by their argparse names: they mean nothing for a .toml scenario.
-MAP_ONLY_OPTIONS = ("base", "free_thresh", "occupied_thresh", "resolution")
+MAP_ONLY_OPTIONS = ("base", "free_thresh", "occupied_thresh", "resolution", "despeckle")
 
 
 def frame_size(text: str) -> tuple[int, int]:
@@ -91,6 +91,12 @@ def add_map_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--free-thresh", type=float, help="override the map's free_thresh")
     g.add_argument("--occupied-thresh", type=float, help="override the map's occupied_thresh")
     g.add_argument("--resolution", type=float, help="override the map's resolution (m per pixel)")
+    g.add_argument(
+        "--despeckle",
+        metavar="SIZE",
+        help="free the enclosed occupied/unknown islands smaller than SIZE cells (4) or m^2 (0.01m2); "
+        "default: every island stays an obstacle",
+    )
 
 
 def map_options(a: argparse.Namespace) -> dict[str, Any]:
@@ -102,4 +108,5 @@ def map_options(a: argparse.Namespace) -> dict[str, Any]:
         "free_thresh": a.free_thresh,
         "occupied_thresh": a.occupied_thresh,
         "resolution": a.resolution,
+        "despeckle": a.despeckle,
     }

@@ -72,6 +72,7 @@ class _Drive:
     replans: int = 0
     pressed: TouchEvent | None = None  # the push the world cut short in the last step
     time_s: float = math.nan
+    why: str = "time limit"  # why it stopped short of its target, when it did
 
 
 class Dispatcher:
@@ -178,6 +179,7 @@ class Dispatcher:
             str(r): [[rounded(v) for v in to_world(frame, p)] for p in plan.routes[r][:-1]] for r in cars
         }
         entry["direct"] = [r for r in cars if r in plan.direct]
+        why_not = {str(r): why for r, why in plan.stays.items()}
         view = replace(
             view,
             phase="drive",
@@ -192,6 +194,11 @@ class Dispatcher:
         left_over = {r: math.dist((final[r].x, final[r].y), world_targets[r]) for r in cars}
         entry["final_distance"] = {str(r): rounded(left_over[r]) for r in cars}
         entry["reached"] = {str(r): bool(left_over[r] <= self.model.wheelbase + 1e-9) for r in cars}
+        for r in cars:
+            if not entry["reached"][str(r)]:
+                how = "drove straight (no route)" if r in plan.direct else drives[r].why
+                why_not[str(r)] = f"stopped {left_over[r]:.2f} m short: {how}"
+        entry["unreached"] = why_not
         entry["time_s"] = rounded(max((d.time_s for d in drives.values()), default=0.0))
         entry["wall_touches"] = {str(r): drives[r].wall_touches for r in cars}
         entry["robot_touches"] = {str(r): drives[r].robot_touches for r in cars}
@@ -334,6 +341,7 @@ class Dispatcher:
                 self._replan(d)
             elif d.since > _STALL_S:  # no nearer for a long while: stuck on something
                 d.done, d.time_s = True, elapsed
+                d.why = f"no nearer for {_STALL_S:g} s (blocked)"
                 self.world.set_driven(d.car.rid, False)
 
     def _replan(self, d: _Drive) -> None:

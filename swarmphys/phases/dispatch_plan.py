@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -43,6 +43,7 @@ class Plan:
     moved: dict[int, tuple[Point, str]]  # car -> (the corner its target moved from, why)
     routes: dict[int, list[Point]]  # car -> waypoints, the target last
     direct: set[int]  # cars with no route around the walls (they drive straight)
+    stays: dict[int, str] = field(default_factory=dict)  # car -> why it has no target it can reach
 
 
 class RoutePlanner:
@@ -53,6 +54,9 @@ class RoutePlanner:
         self.route = scn.dispatch.route
         self.radius = scn.robot.radius
         self.clearance = 2.0 * self.radius  # room a car needs around its path and its target
+        # A standing robot is passed body to body with a gap of 0.3 R (the look ahead's margin):
+        # the swept disc that must hold no robot centre's body has radius 1.3 R.
+        self.passing = 1.3 * self.radius
         # Corners of the polygon are at least `spacing` apart (room for a car to pass between two
         # that have arrived); a target that has to move keeps at least `near` from the others.
         self.spacing = 2.0 * self.radius + 2.0 * self.clearance
@@ -84,7 +88,7 @@ class RoutePlanner:
 
         def clear(a: Point, b: Point) -> bool:
             return self.world.path_clear(
-                to_world(frame, a), to_world(frame, b), self.clearance, ignore=ignore
+                to_world(frame, a), to_world(frame, b), self.clearance, ignore, robot_radius=self.passing
             )
 
         standing = {r: (p.x, p.y) for r, p in loc.poses.items() if r not in ignore}
@@ -119,7 +123,58 @@ class RoutePlanner:
         routes_for: dict[tuple[int, int], list[Point] | None] = {
             (r, k): roadmap.route(starts[r], fixed[k], first[r]) for r in cars for k in range(len(fixed))
         }
-        return _assign(cars, starts, fixed, routes_for, moved)
+        plan = _assign(cars, starts, fixed, routes_for, moved)
+        if not plan.direct:
+            return plan
+
+        def reachable_by(r: int, others: list[Point]) -> Callable[[Point], bool]:
+            def ok_for(p: Point) -> bool:
+                return (
+                    clear(p, p)
+                    and all(math.dist(p, q) >= self.near for q in others)
+                    and roadmap.route(starts[r], p, first[r]) is not None
+                )
+
+            return ok_for
+
+        leader = [] if leader_moves else [(0.0, 0.0)]
+        return self._retarget(
+            plan, leader, centre, rho, reachable_by, lambda r, p: roadmap.route(starts[r], p, first[r])
+        )
+
+    def _retarget(
+        self,
+        plan: Plan,
+        leader: list[Point],
+        centre: Point,
+        rho: float,
+        reachable_by: Callable[[int, list[Point]], Callable[[Point], bool]],
+        route: Callable[[int, Point], list[Point] | None],
+    ) -> Plan:
+        """A car with no route to its corner (no chain of legs keeping 2 R from every wall and
+        standing robot) takes the point nearest that corner, on the polygon's circle or a little
+        farther out, that it has a route to; with none it stays where it is, and says why."""
+        targets, routes, moved = dict(plan.targets), dict(plan.routes), dict(plan.moved)
+        stays: dict[int, str] = {}
+        for r in sorted(plan.direct):
+            corner = targets.pop(r)
+            ok = reachable_by(r, leader + list(targets.values()))
+            p = None
+            for grow in range(_WIDER + 1):
+                if p is None:
+                    p = circle_search(centre, rho + grow * self.radius, corner, ok)
+            found = route(r, p) if p is not None else None
+            if p is None or found is None:
+                routes.pop(r)
+                moved.pop(r, None)
+                stays[r] = (
+                    f"no route keeping {self.clearance:.3g} m from every wall and standing robot "
+                    "to a point near the polygon"
+                )
+                continue
+            targets[r], routes[r] = p, found
+            moved.setdefault(r, (corner, "unreachable for its car"))
+        return Plan(targets, moved, routes, set(), stays)
 
     def reroute(self, start: Point, goal: Point, moving: frozenset[int]) -> list[Point] | None:
         """A new route (leader frame) from where a stuck car is, on the event's roadmap, with
@@ -128,7 +183,7 @@ class RoutePlanner:
 
         def clear(a: Point, b: Point) -> bool:
             return self.world.path_clear(
-                to_world(frame, a), to_world(frame, b), self.clearance, ignore=moving
+                to_world(frame, a), to_world(frame, b), self.clearance, moving, robot_radius=self.passing
             )
 
         return Roadmap(self._waypoints, clear, self.scn.robot.visibility).route(start, goal)
@@ -141,7 +196,9 @@ class RoutePlanner:
         radius = min(self.clearance, 0.999 * room)
 
         def clear(a: Point, b: Point) -> bool:
-            return self.world.path_clear(to_world(frame, a), to_world(frame, b), radius, ignore=ignore)
+            return self.world.path_clear(
+                to_world(frame, a), to_world(frame, b), radius, ignore, robot_radius=min(radius, self.passing)
+            )
 
         return clear
 

@@ -205,12 +205,17 @@ def test_a_gap_narrower_than_a_robot_stays_closed(
     assert robot_components(made.scenario, radius) == 2
 
 
-def test_specks_smaller_than_a_robot_are_filled(tmp_path: Path) -> None:
+def test_specks_stay_obstacles_unless_despeckled(tmp_path: Path) -> None:
+    """Mistake caught: filling occupied specks smaller than a robot without being asked (a post
+    a navigation stack avoids), or despeckling more than the size given."""
     img = room_image(pillar=None)
     img[30, 40] = 0  # a one-cell speck (0.01 m^2 < pi R^2 = 0.0314 at R = 0.1)
-    img[5:7, 10:12] = 0  # 0.04 m^2: larger than a robot, kept
-    made = import_map(write_map(tmp_path, img), radius=0.1, visibility=1.0)
-    assert made.report.specks == 1 and len(made.scenario.obstacles) == 1
+    img[5:7, 10:12] = 0  # 0.04 m^2
+    y = write_map(tmp_path, img)
+    made = import_map(y, radius=0.1, visibility=1.0)
+    assert not made.report.despeckled and len(made.scenario.obstacles) == 2
+    made = import_map(y, radius=0.1, visibility=1.0, despeckle="0.02 m2")
+    assert len(made.report.despeckled) == 1 and len(made.scenario.obstacles) == 1
 
 
 def test_import_map_writes_a_scenario_that_loads_the_same(tmp_path: Path, capsys) -> None:

@@ -1,16 +1,16 @@
 """A read map turned into a floor: the free region holding the base station, traced on the cell
 edges (marching squares), simplified to about R and put in the map frame, with a report.
 
-Polygonising keeps the free region that holds the base station (4-connected cells), fills
-obstacle specks smaller than a robot, traces the region's outline, then simplifies it with every
-vertex near a narrow passage pinned; a simplification that changes how the region robot centres
-can reach is connected halves the tolerance. Coordinates stay in the map frame, so a point read
-off RViz is a valid base station.
+Polygonising keeps the free region that holds the base station (4-connected cells), keeps every
+occupied or unknown island as an obstacle however small (despeckling, on request only, frees
+islands under a given size and the report lists them), traces the region's outline, then
+simplifies it conservatively: with every vertex near a narrow passage pinned, eight on every
+ring, and no wall cell's centre inside the result; a simplification that still fails halves the
+tolerance. Coordinates stay in the map frame, so a point read off RViz is a valid base station.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -19,7 +19,8 @@ from scipy import ndimage
 from shapely.geometry import Polygon
 
 from swarmphys.analysis.cells import outline, rasterise
-from swarmphys.scenario.maps.polygons import clearance, fill_specks, narrowest, simplified, skeleton
+from swarmphys.analysis.corridors import corridor_bound
+from swarmphys.scenario.maps.polygons import clearance, despeckle, narrowest, simplified, skeleton
 from swarmphys.scenario.maps.read import OccupancyMap
 from swarmphys.scenario.maps.report import MapReport
 from swarmphys.scenario.values import Point, ScenarioError
@@ -48,10 +49,11 @@ def _base_cell(m: OccupancyMap, base: Point | None, clear: np.ndarray, radius: f
     return (ri, ci)
 
 
-def _kept_region(m: OccupancyMap, cell: tuple[int, int], radius: float) -> tuple[np.ndarray, int]:
-    """The free region holding the cell (without one, the largest), its specks filled, and how
-    many specks were filled."""
-    res = m.resolution
+def _kept_region(
+    m: OccupancyMap, cell: tuple[int, int], speck_cells: float
+) -> tuple[np.ndarray, list[tuple[float, float, int]]]:
+    """The free region holding the cell (without one, the largest), with the enclosed wall
+    islands under speck_cells cells made free (none when 0), and those islands."""
     labels, n = ndimage.label(m.free)
     if cell == _NO_CELL:
         sizes = np.bincount(labels.ravel(), minlength=n + 1)
@@ -59,9 +61,7 @@ def _kept_region(m: OccupancyMap, cell: tuple[int, int], radius: float) -> tuple
         keep = int(np.argmax(sizes))
     else:
         keep = int(labels[cell])
-    region = labels == keep
-    robot_cells = math.pi * radius * radius / (res * res)
-    return fill_specks(region, robot_cells)
+    return despeckle(labels == keep, speck_cells)
 
 
 def _widest_spot(m: OccupancyMap, region: np.ndarray, clear: np.ndarray, radius: float) -> Point:
@@ -98,19 +98,25 @@ def _simplest(
 
 
 def polygonise(
-    m: OccupancyMap, radius: float, base: Point | None = None, tolerance: float | None = None
+    m: OccupancyMap,
+    radius: float,
+    base: Point | None = None,
+    tolerance: float | None = None,
+    speck_cells: float = 0.0,
+    visibility: float | None = None,
 ) -> tuple[Polygon, Point, MapReport]:
     """The free region holding the base as a simplified polygon (map frame), the base, a report.
 
     Without a base, the largest free region is kept and the base is its point farthest from
-    any wall. The tolerance defaults to R.
+    any wall. The tolerance defaults to R. Enclosed wall islands under speck_cells cells are
+    made free (default none). With a visibility, the report holds the corridor bound.
     """
     res = m.resolution
     chosen = base is None
     if not m.free.any():
         raise ScenarioError(m.file, "image", "no free space: no cell has an occupancy below free_thresh")
     cell = _base_cell(m, base, clearance(m.free, res), radius)
-    region, specks = _kept_region(m, cell, radius)
+    region, specks = _kept_region(m, cell, speck_cells)
     clear = clearance(region, res)
     if cell == _NO_CELL:
         base = _widest_spot(m, region, clear, radius)
@@ -130,7 +136,9 @@ def polygonise(
         obstacles=len(world.interiors),
         vertices=len(world.exterior.coords) - 1 + sum(len(h.coords) - 1 for h in world.interiors),
         vertices_traced=sum(len(r) for r in rings),
-        specks=specks,
+        speck_cells=float(speck_cells),
+        despeckled=tuple((*_point(m, (r, c)), n * res * res) for r, c, n in specks),
+        bound_corridor=_corridors(region, clear, radius, res, visibility, base, m),
         tolerance=tol,
         pinned=n_pinned,
         bound_area=0,
@@ -144,7 +152,25 @@ def polygonise(
     return world, report.base, report
 
 
-def _point(m: OccupancyMap, cell: tuple[int, int]) -> Point:
+def _corridors(
+    region: np.ndarray,
+    clear: np.ndarray,
+    radius: float,
+    res: float,
+    r_v: float | None,
+    base: Point,
+    m: OccupancyMap,
+) -> int:
+    """The corridor bound of the kept region (analysis/corridors.py), 0 without a visibility."""
+    if r_v is None:
+        return 0
+    labels, _ = ndimage.label(clear >= radius, structure=np.ones((3, 3), dtype=bool))
+    r, c = (round(v) for v in m.to_pixel(base))
+    reach = labels == labels[r, c] if labels[r, c] else clear >= radius
+    return corridor_bound(region, clear, reach, res, r_v).robots
+
+
+def _point(m: OccupancyMap, cell: tuple[float, float]) -> Point:
     x, y = m.to_map(np.array([cell]))[0]
     return (float(x), float(y))
 

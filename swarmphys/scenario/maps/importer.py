@@ -22,6 +22,27 @@ DEFAULT_RADIUS = 0.1  # m: a small indoor robot
 DEFAULT_VISIBILITY = 2.5  # m
 
 _NAME_BAD = re.compile(r"[^A-Za-z0-9._-]+")
+_AREA = re.compile(r"^\s*([0-9.eE+-]+)\s*m\^?2\s*$")
+
+
+def speck_cells(file: str, despeckle: str | float | None, resolution: float) -> float:
+    """The despeckling size in cells: a number is cells, `A m2` (or `A m^2`) an area; None or 0
+    is off (every island stays an obstacle)."""
+    if despeckle is None:
+        return 0.0
+    text = str(despeckle)
+    area = _AREA.match(text)
+    try:
+        value = float(area.group(1)) / (resolution * resolution) if area else float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 0):
+        raise ScenarioError(
+            file,
+            "--despeckle",
+            f"expected a size in cells (4) or m^2 (0.01m2), at least 0, got {despeckle!r}",
+        )
+    return value
 
 
 @dataclass(frozen=True)
@@ -50,13 +71,18 @@ def import_map(
     occupied_thresh: float | None = None,
     resolution: float | None = None,
     tolerance: float | None = None,
+    despeckle: str | float | None = None,
 ) -> MapImport:
-    """A map file as a validated Scenario (map frame, one base station) and what the import did."""
+    """A map file as a validated Scenario (map frame, one base station) and what the import did.
+
+    Every occupied or unknown island is an obstacle; `despeckle` (cells, or `A m2`) frees the
+    enclosed islands smaller than that, and the report lists them."""
     path = Path(path)
     if not (isinstance(radius, int | float) and radius > 0 and math.isfinite(radius)):
         raise ScenarioError(str(path), "robot.radius", f"must be greater than 0, got {radius!r}")
     m = read_map(path, free_thresh=free_thresh, occupied_thresh=occupied_thresh, resolution=resolution)
-    poly, where, report = polygonise(m, float(radius), base, tolerance)
+    specks = speck_cells(str(path), despeckle, m.resolution)
+    poly, where, report = polygonise(m, float(radius), base, tolerance, specks, float(visibility))
     scn = Scenario(
         name=name or _default_name(path),
         description=description
@@ -82,7 +108,15 @@ def load_map(
 ) -> Scenario:
     """A map_server map (YAML + image) as a Scenario; keyword overrides as for load_scenario
     (seed=, rules=, max_robots=, ...). See :func:`import_map` for the report."""
-    map_keys = {"name", "description", "free_thresh", "occupied_thresh", "resolution", "tolerance"}
+    map_keys = {
+        "name",
+        "description",
+        "free_thresh",
+        "occupied_thresh",
+        "resolution",
+        "tolerance",
+        "despeckle",
+    }
     scn = import_map(
         path,
         radius=radius,

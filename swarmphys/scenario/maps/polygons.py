@@ -1,8 +1,10 @@
-"""From free cells to a floor polygon: clearance, obstacle specks, the medial axis and its necks
-(narrow passages), and a simplification to about R that keeps every narrow passage open.
+"""From free cells to a floor polygon: clearance, despeckling on request, the medial axis and
+its necks (narrow passages), and a conservative simplification to about R that keeps every
+narrow passage open and every obstacle.
 
-The outline is simplified with every traced vertex near a narrow passage pinned; the regions
-robot centres can reach must then be connected as before (`passability_faults`), else the
+The outline is simplified with every traced vertex near a narrow passage pinned, and eight
+vertices of every ring (round pillars stay round); the result must hold no wall cell's centre
+and connect the regions robot centres can reach as before (`passability_faults`), else the
 vertices around the faults are pinned too and the simplification runs again.
 """
 
@@ -20,9 +22,9 @@ from shapely.geometry import LineString, MultiLineString, Polygon
 from swarmphys.analysis.cells import rasterise
 from swarmphys.scenario.maps.passability import EIGHT, passability_faults
 
-__all__ = ["clearance", "fill_specks", "narrowest", "simplified", "skeleton"]
+__all__ = ["clearance", "despeckle", "narrowest", "simplified", "skeleton"]
 
-_REPAIRS = 6  # rounds of pinning the vertices around passability faults, per tolerance
+_REPAIRS = 12  # rounds of pinning the vertices around faults, per tolerance
 
 
 def clearance(free: np.ndarray, res: float) -> np.ndarray:
@@ -35,17 +37,26 @@ def clearance(free: np.ndarray, res: float) -> np.ndarray:
     return np.where(free, (np.asarray(d) - 0.5) * res, 0.0)
 
 
-def fill_specks(region: np.ndarray, max_cells: float) -> tuple[np.ndarray, int]:
-    """region with every enclosed wall island of fewer than max_cells cells made free."""
+def despeckle(region: np.ndarray, max_cells: float) -> tuple[np.ndarray, list[tuple[float, float, int]]]:
+    """region with every enclosed wall island of fewer than max_cells cells made free, and the
+    islands made free: (row, col) of each one's middle and its size in cells. Only on request:
+    a navigation stack treats every occupied cell as an obstacle, and so does the import."""
     walls, n = ndimage.label(~region, structure=EIGHT)
-    if n == 0:
-        return region, 0
+    if n == 0 or max_cells <= 0:
+        return region, []
     sizes = np.bincount(walls.ravel(), minlength=n + 1)
     border = np.unique(np.concatenate([walls[0], walls[-1], walls[:, 0], walls[:, -1]]))
     small = sizes < max_cells
     small[0] = False
     small[border] = False
-    return region | small[walls], int(np.count_nonzero(small))
+    labels = np.flatnonzero(small)
+    if not len(labels):
+        return region, []
+    middles = np.asarray(ndimage.center_of_mass(np.ones_like(walls), walls, labels), dtype=float).reshape(
+        -1, 2
+    )
+    removed = [(float(m[0]), float(m[1]), int(sizes[k])) for m, k in zip(middles, labels, strict=True)]
+    return region | small[walls], removed
 
 
 def skeleton(region: np.ndarray) -> np.ndarray:
@@ -127,6 +138,17 @@ def _pin(tree: cKDTree, pinned: np.ndarray, cells: np.ndarray, reach: np.ndarray
     pinned[np.asarray(flat, dtype=np.int64)] = True
 
 
+def _pin_round(rings: list[np.ndarray], pinned: np.ndarray) -> None:
+    """Pin, on every ring, the vertex farthest out in each of eight directions 45 degrees apart:
+    a round pillar keeps at least eight vertices (a polygon, not a triangle or a square)."""
+    angles = np.arange(8) * (math.pi / 4.0)
+    dirs = np.column_stack([np.cos(angles), np.sin(angles)])
+    start = 0
+    for ring in rings:
+        pinned[start + np.argmax(ring @ dirs.T, axis=0)] = True
+        start += len(ring)
+
+
 def simplified(
     rings: list[np.ndarray],
     region: np.ndarray,
@@ -137,7 +159,12 @@ def simplified(
     res: float,
 ) -> tuple[Polygon, int] | None:
     """The outline simplified to tol with the vertices around narrow passages pinned, and how
-    many were pinned; None when no valid polygon with the same passability was found."""
+    many were pinned; None when no valid polygon with the same passability was found.
+
+    The simplified floor must hold no wall cell's centre (the free space reaches into no
+    occupied or unknown cell by more than half a cell, and no obstacle is lost) and connect
+    the cells robot centres can reach as the map does; where it does not, the traced vertices
+    around the fault are pinned and it is simplified again."""
     tree = cKDTree(np.vstack(rings))
     offsets = np.cumsum([0] + [len(r) for r in rings])
     before = clear >= radius
@@ -146,14 +173,17 @@ def simplified(
     necks = _necks(skel, clear, radius, radius + tol + res)
     pinned = np.zeros(int(offsets[-1]), dtype=bool)
     _pin(tree, pinned, necks, clear[necks[:, 0], necks[:, 1]], res)
-    for _ in range(_REPAIRS):  # then pin around whatever the check still finds
+    _pin_round(rings, pinned)
+    for _ in range(_REPAIRS):  # then pin around whatever the checks still find
         candidate = _simplify(rings, np.split(pinned, offsets[1:-1]), tol / res)
         if not candidate.is_valid:
             return None
-        after = clearance(rasterise(candidate, region.shape), res) >= radius
-        faults = passability_faults(before, after, robot_cells)
-        if not faults.any():
+        inside = rasterise(candidate, region.shape)
+        intrusions = np.argwhere(inside & ~region)  # wall cells whose centre the floor holds
+        faults = passability_faults(before, clearance(inside, res) >= radius, robot_cells)
+        if not faults.any() and not len(intrusions):
             return candidate, int(pinned.sum())
         cells = np.argwhere(faults)
         _pin(tree, pinned, cells, np.full(len(cells), radius + tol), res)
+        _pin(tree, pinned, intrusions, np.full(len(intrusions), tol + res), res)
     return None

@@ -19,16 +19,29 @@ class MapReport:
     obstacles: int
     vertices: int  # boundary + obstacle vertices written
     vertices_traced: int  # before simplification
-    specks: int  # obstacle specks smaller than a robot, filled
+    speck_cells: float  # despeckling: islands under this many cells were made free (0: off)
+    despeckled: tuple[tuple[float, float, float], ...]  # (x, y, m^2) of each island made free
     tolerance: float  # the simplification tolerance that passed the passability check
     pinned: int  # traced vertices kept because they lie by a narrow passage
     bound_area: int
+    bound_corridor: int  # the corridor bound (analysis/corridors.py), 0 when not computed
     narrowest: float | None  # narrowest passage a robot fits through, on the polygon written
     narrowest_at: Point | None
     narrowest_map: float | None  # the same on the map's own cells
     base: Point
     base_chosen: bool  # the base is the free point farthest from any wall
     warnings: tuple[str, ...] = ()
+
+    def _specks(self) -> str:
+        """What despeckling did: nothing by default, else the islands made free and where."""
+        if self.speck_cells <= 0:
+            return "every occupied or unknown island kept as an obstacle (no despeckling)"
+        n = len(self.despeckled)
+        where = ", ".join(f"({x:.2f}, {y:.2f}) {a:.4f} m^2" for x, y, a in self.despeckled[:5])
+        more = f" and {n - 5} more" if n > 5 else ""
+        total = sum(a for _, _, a in self.despeckled)
+        at = f": {where}{more}" if n else ""
+        return f"despeckled: {n} islands under {self.speck_cells:g} cells made free ({total:.3f} m^2){at}"
 
     def lines(self) -> list[str]:
         """The report as printed by `swarmphys import-map`."""
@@ -39,13 +52,15 @@ class MapReport:
             else "none (no passage narrows the floor)"
         )
         how = "farthest from any wall" if self.base_chosen else "given"
+        corridor = f", corridor bound {self.bound_corridor}" if self.bound_corridor else ""
         return [
             *self.warnings,
             f"free area {self.area:.1f} m^2 (map cells {self.pixel_area:.1f} m^2), "
-            f"area bound {self.bound_area} robots",
+            f"area bound {self.bound_area} robots{corridor}",
             f"{self.obstacles} obstacles, {self.vertices} vertices (traced {self.vertices_traced}, "
-            f"simplified to {self.tolerance:.3g} m, {self.pinned} pinned by narrow passages), "
-            f"{self.specks} specks smaller than a robot filled",
+            f"simplified to {self.tolerance:.3g} m, {self.pinned} pinned by narrow passages, round "
+            "obstacles and repairs; no wall cell's centre in the floor)",
+            self._specks(),
             f"narrowest passage kept: {narrow}",
             f"base station ({self.base[0]:.3f}, {self.base[1]:.3f}) ({how})",
         ]
