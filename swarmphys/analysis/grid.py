@@ -41,6 +41,7 @@ __all__ = [
 
 _EIGHT = np.ones((3, 3), dtype=bool)
 _LOS_STEP = 0.25  # cells between the samples of a line of sight
+_CANDIDATES = 16  # nearest wall-cell centres whose squares a point's gap is measured to
 
 
 @dataclass(frozen=True)
@@ -149,13 +150,17 @@ def wall_gaps(grid: Grid, points: Any, reach: float) -> tuple[np.ndarray, np.nda
     b = np.pad(grid.blocked, 1, constant_values=True)
     edge = b & ndimage.binary_dilation(~b, structure=_EIGHT)  # obstacle cells beside a free one
     cells = np.argwhere(edge).astype(float) - 1.0
-    tree = cKDTree(cells)
-    cap = reach / grid.resolution + 1.0
-    for k in np.flatnonzero(~on):
-        near = tree.query_ball_point(rc[k], cap)
-        if near:
-            dd = np.maximum(np.abs(cells[near] - rc[k]) - 0.5, 0.0)
-            gaps[k] = min(reach, float(np.hypot(dd[:, 0], dd[:, 1]).min()) * grid.resolution)
+    # the nearest square is among the squares whose centres are nearest (within 0.71 cell of the
+    # nearest centre's distance): 16 candidates hold them wherever a gap is below `reach`
+    away = np.flatnonzero(~on)
+    k = min(_CANDIDATES, len(cells))
+    _, idx = cKDTree(cells).query(rc[away], k=k, distance_upper_bound=reach / grid.resolution + 2.0)
+    idx = np.asarray(idx).reshape(len(away), k)
+    found = idx < len(cells)
+    near = cells[np.where(found, idx, 0)]
+    dd = np.maximum(np.abs(near - rc[away][:, None, :]) - 0.5, 0.0)
+    d = np.where(found, np.hypot(dd[..., 0], dd[..., 1]), np.inf).min(axis=1)
+    gaps[away] = np.minimum(reach, d * grid.resolution)
     return gaps, on
 
 

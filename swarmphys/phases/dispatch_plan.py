@@ -54,9 +54,6 @@ class RoutePlanner:
         self.route = scn.dispatch.route
         self.radius = scn.robot.radius
         self.clearance = 2.0 * self.radius  # room a car needs around its path and its target
-        # A standing robot is passed body to body with a gap of 0.3 R (the look ahead's margin):
-        # the swept disc that must hold no robot centre's body has radius 1.3 R.
-        self.passing = 1.3 * self.radius
         # Corners of the polygon are at least `spacing` apart (room for a car to pass between two
         # that have arrived); a target that has to move keeps at least `near` from the others.
         self.spacing = 2.0 * self.radius + 2.0 * self.clearance
@@ -88,7 +85,7 @@ class RoutePlanner:
 
         def clear(a: Point, b: Point) -> bool:
             return self.world.path_clear(
-                to_world(frame, a), to_world(frame, b), self.clearance, ignore, robot_radius=self.passing
+                to_world(frame, a), to_world(frame, b), self.clearance, ignore=ignore
             )
 
         standing = {r: (p.x, p.y) for r, p in loc.poses.items() if r not in ignore}
@@ -183,7 +180,7 @@ class RoutePlanner:
 
         def clear(a: Point, b: Point) -> bool:
             return self.world.path_clear(
-                to_world(frame, a), to_world(frame, b), self.clearance, moving, robot_radius=self.passing
+                to_world(frame, a), to_world(frame, b), self.clearance, ignore=moving
             )
 
         return Roadmap(self._waypoints, clear, self.scn.robot.visibility).route(start, goal)
@@ -196,9 +193,7 @@ class RoutePlanner:
         radius = min(self.clearance, 0.999 * room)
 
         def clear(a: Point, b: Point) -> bool:
-            return self.world.path_clear(
-                to_world(frame, a), to_world(frame, b), radius, ignore, robot_radius=min(radius, self.passing)
-            )
+            return self.world.path_clear(to_world(frame, a), to_world(frame, b), radius, ignore=ignore)
 
         return clear
 

@@ -279,34 +279,15 @@ class World:
         return self.space.segment_query_first(a, b, 0.0, _WALLS_ONLY) is None
 
     def path_clear(
-        self,
-        a: Point,
-        b: Point,
-        radius: float,
-        ignore: frozenset[int] = frozenset(),
-        robots: bool = True,
-        robot_radius: float | None = None,
+        self, a: Point, b: Point, radius: float, ignore: frozenset[int] = frozenset(), robots: bool = True
     ) -> bool:
         """True when a disc of `radius` can slide from a to b (a == b: stand at a) without meeting
-        a wall or, when `robots`, a robot that is not in `ignore`; with `robot_radius`, the disc
-        that must not meet a robot has that radius instead."""
-        if robot_radius is not None and robots:
-            return self.path_clear(a, b, radius, robots=False) and self._robots_clear(
-                a, b, robot_radius, ignore
-            )
+        a wall or, when `robots`, a robot that is not in `ignore`."""
         flt = _ANYTHING if robots else _WALLS_ONLY
         if a == b:
             hits = [h.shape for h in self.space.point_query(a, radius, flt)]
         else:
             hits = [h.shape for h in self.space.segment_query(a, b, radius, flt)]
-        return all(sh.collision_type == ROBOT and sh.robot_id in ignore for sh in hits)
-
-    def _robots_clear(self, a: Point, b: Point, radius: float, ignore: frozenset[int]) -> bool:
-        """No robot but those in `ignore` (and no base station) within `radius` of the segment a-b."""
-        if a == b:
-            hits = [h.shape for h in self.space.point_query(a, radius, _ROBOTS_ONLY)]
-        else:
-            hits = [h.shape for h in self.space.segment_query(a, b, radius, _ROBOTS_ONLY)]
         return all(sh.collision_type == ROBOT and sh.robot_id in ignore for sh in hits)
 
     def gap(self, rid: int, p: Point, reach: float, ignore: frozenset[int] = frozenset()) -> float:

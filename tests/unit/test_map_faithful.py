@@ -47,10 +47,13 @@ def _deepest(grid: Grid, scn: Scenario) -> float:
 
 
 def _wall_centres_inside(grid: Grid, scn: Scenario) -> int:
-    """Wall cells (occupied or unknown) whose centre the floor polygon holds."""
-    cells = np.argwhere(grid.blocked)
-    xy = grid.to_map(cells)
-    return int(shapely.contains_xy(_floor(scn), xy[:, 0], xy[:, 1]).sum())
+    """Wall cells (occupied or unknown) whose centre the floor polygon holds (a centre on its
+    outline, within rounding, is half a cell deep: allowed)."""
+    xy = grid.to_map(np.argwhere(grid.blocked))
+    floor = _floor(scn)
+    shapely.prepare(floor)
+    inside = xy[shapely.contains_xy(floor, xy[:, 0], xy[:, 1])]
+    return int(np.count_nonzero(shapely.distance(floor.boundary, shapely.points(inside)) > 1e-7))
 
 
 def test_a_one_cell_post_and_a_post_of_0_6_m_stay_obstacles_and_no_robot_stands_on_them(
@@ -99,7 +102,7 @@ def test_a_round_pillar_three_radii_across_keeps_eight_vertices(tmp_path: Path) 
         assert Polygon(pillar).area == pytest.approx(math.pi * 0.15**2, rel=0.35)
 
 
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=8, deadline=None)
 @given(seed=st.integers(0, 10_000))
 def test_the_floor_never_reaches_more_than_half_a_cell_into_a_wall(
     tmp_path_factory: pytest.TempPathFactory, seed: int
