@@ -190,3 +190,17 @@ def test_the_corridor_bound_counts_a_single_file_and_no_room(tmp_path: Path) -> 
     clear = cell_clearance(grid)
     reach = reachable(grid, 0.1, [(5.0, 5.0)], clear)
     assert corridor_bound(~grid.blocked, clear, reach, 0.05, 2.5).robots == 0
+
+
+def test_the_command_line_despeckles_on_request_and_says_so(tmp_path: Path, capsys) -> None:
+    """Mistake caught: --despeckle not reaching the import, or its report line missing."""
+    from swarmphys.cli.app import main
+
+    y = yard(tmp_path)
+    out = tmp_path / "yard.toml"
+    assert main(["import-map", str(y), "--despeckle", "4", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "despeckled: 1 islands under 4 cells" in printed and "(2.02, 2.02)" in printed
+    assert "--despeckle 4" in out.read_text()  # the file's header says how it was made
+    assert main(["import-map", str(y), "--despeckle", "lots", "--out", str(out)]) == 2
+    assert "--despeckle" in capsys.readouterr().err
