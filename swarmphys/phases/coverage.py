@@ -136,6 +136,7 @@ class CoveragePhase:
         cov = self.scn.coverage
         planner = self.planner
         cycle_cap = max_cycles or 20 * cov.max_robots + 100
+        rejoins: dict[int, int] = {}  # slot -> attempts to rejoin the network (`Deployment.rejoin`)
         while True:
             self.removal.remove_redundant()
             t0 = time.perf_counter()
@@ -150,6 +151,9 @@ class CoveragePhase:
             self.timers.planner += time.perf_counter() - t0
             if not exps:
                 stranded = planner.stranded()
+                if stranded and self.deployment.rejoin(rejoins):
+                    self.episode.say("a cut-off robot drives to rejoin the network")
+                    continue
                 if stranded:
                     return False, f"network split: {stranded} open fence items no base station can reach"
                 return True, ""

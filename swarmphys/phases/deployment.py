@@ -43,6 +43,7 @@ class Placed:
     outcome: Outcome
     from_base: bool
     path: tuple[Point, ...] = ()  # where a wall-following drive went (to retrace)
+    start: Point | None = None  # where the driver stood before its drive (odometry's origin)
 
 
 class Deployment:
@@ -226,7 +227,7 @@ class Deployment:
         new_slot = self.planner.new_slot()
         self.planner.record_origin(new_slot, exp.item)
         ep.assign(new_slot, driver)
-        return Placed(exp, new_slot, driver, outcome, from_base, res.path)
+        return Placed(exp, new_slot, driver, outcome, from_base, res.path, start)
 
     def stop_view(
         self, rid: int, goal: Point, start: Point
@@ -285,18 +286,24 @@ class Deployment:
         ep.just_placed = placed[-1].driver
         self.perception.observe(changed)
         for p in placed:
-            if len(p.path) > 2 and p.slot not in self.planner.hop and p.slot in ep.robot_at:
+            if p.slot in self.planner.hop or p.slot not in ep.robot_at:
+                continue
+            if len(p.path) > 2:
                 self._reconnect(p)
+            elif p.start is not None and not p.from_base:
+                self._reconnect(replace(p, path=self._way_back(p.start, p.driver)))
         self.live.track(changed)
         for p in placed:
             if p.outcome.wall_touches and self.planner.rules == "thesis":
                 self.planner.record_walls(p.slot, p.outcome.wall_touches)
 
     def _reconnect(self, p: Placed) -> None:
-        """A wall follower placed where its last link was to the slot it left sees nobody if the
-        push could not refill that slot where it was (the mover went round a corner and got
-        stuck): it drives back along its way (odometry) until it sees a robot of the network
-        again, and its slot is where it stops."""
+        """A driver placed where its last link was to the slot it left sees nobody if the push
+        could not refill that slot where it was (the mover went round a corner and got stuck, or
+        a wall bump beside the link held its body while the line of sight passed): it drives
+        back along its way (odometry) until it sees a robot of the network again, and its slot
+        is where it stops. The test drive kept a link to the network at every step (8.1.4); the
+        push is what broke it, so the new robot takes back as little of its drive as it must."""
         ep = self.episode
         rid, hop = p.driver, self.planner.hop
         ep.moving = {rid}
@@ -307,6 +314,51 @@ class Deployment:
         ep.moving = set()
         ep.slot_pos[p.slot] = ep.world.position(rid)
         self.perception.observe([p.slot])
+
+    def rejoin(self, tried: dict[int, int]) -> bool:
+        """The fence is empty where a base station reaches, but robots stand cut off from every
+        base station (`stranded`): a push left a link a hair beyond r_v, or a bump of wall beside
+        a link held a mover short of its slot. Each piece's robot nearest a robot the base
+        stations reach drives toward it, a tenth of r_v at a time, until the two see each other;
+        its slot is where it stops, and the fence test runs on the network joined again (the
+        network of 8.1 is connected; a piece no base station reaches is a piece no expansion can
+        ever leave). `tried` counts each slot's attempts (at most two). True if a robot drove."""
+        ep, hop = self.episode, self.planner.hop
+        cut = {s for s in ep.robot_at if s not in hop and s not in ep.bases}
+        linked = [s for s in ep.robot_at if s in hop]
+        pos = ep.world.position
+        pairs = sorted(
+            (math.dist(pos(ep.robot_at[s]), pos(ep.robot_at[t])), s, t)
+            for s in cut
+            if tried.get(s, 0) < 2
+            for t in linked
+            if ep.world.line_of_sight(pos(ep.robot_at[s]), pos(ep.robot_at[t]))
+        )
+        if not pairs:
+            return False
+        _, s, t = pairs[0]
+        tried[s] = tried.get(s, 0) + 1
+        rid, goal = ep.robot_at[s], ep.robot_at[t]
+        ep.moving = {rid}
+        t0 = time.perf_counter()
+        for q in self._way_back(pos(goal), rid)[-2::-1]:
+            if goal in ep.camera.neighbours(rid):
+                break
+            self.controller.move_all({rid: q})
+        self.timers.physics += time.perf_counter() - t0
+        ep.moving = set()
+        ep.slot_pos[s] = pos(rid)
+        self.perception.observe([s])
+        self.live.track([s])
+        return True
+
+    def _way_back(self, start: Point, rid: int) -> tuple[Point, ...]:
+        """The straight drive of `rid` from `start`, as way points every 0.1 r_v (start first,
+        where it stands now last): a disc went along it, so a disc can go back along it."""
+        end = self.episode.world.position(rid)
+        n = max(1, math.ceil(math.dist(start, end) / (0.1 * self.episode.scn.robot.visibility)))
+        dx, dy = end[0] - start[0], end[1] - start[1]
+        return tuple((start[0] + dx * k / n, start[1] + dy * k / n) for k in range(n + 1))
 
     def push_paths(self, paths: list[tuple[int, ...]]) -> list[int]:
         """Every robot on each path moves one slot forward and a new robot leaves each path's base
