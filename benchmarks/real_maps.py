@@ -82,8 +82,8 @@ def grid_row(row: dict[str, Any]) -> str:
     m, scn, g, cb = row["m"], row["scn"], row["grid"], row["corridor"]
     top = max(m["bound_area"], cb.robots)
     return (
-        f"| {row['name']} | {scn.robot.radius:g} | {scn.robot.visibility:g} | {m['robots']} "
-        f"| {m['bound_area']} "
+        f"| {row['name']} | {scn.robot.radius:g} | {scn.robot.visibility:g} | {row['rules']} "
+        f"| {m['robots']} | {m['bound_area']} "
         f"| {cb.robots} | {m['ratio']:.3f} | {m['robots'] / top:.3f} | {m['coverage_fraction']:.4f} "
         f"| {m['coverage_reachable']:.4f} | {g.coverage:.4f} | {g.too_close} | {g.on_blocked} "
         f"| {g.min_gap:.3f} | {row['report'].obstacles} | {row['report'].vertices} "
@@ -92,10 +92,10 @@ def grid_row(row: dict[str, Any]) -> str:
 
 
 GRID_HEADER = (
-    "| map | R | r_v | robots | area bound | corridor bound | ratio (area) | ratio (larger) "
+    "| map | R | r_v | rules | robots | area bound | corridor bound | ratio (area) | ratio (larger) "
     "| coverage (polygons) | of the reachable (polygons) | reachable cells covered (grid) "
     "| robots closer than R - 1 cell | robots on a cell | least gap m | obstacles | vertices | complete |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 )
 
 

@@ -16,7 +16,7 @@ from scipy import ndimage
 from swarmphys.analysis.cells import outline
 from swarmphys.analysis.homology import betti_numbers, floor_holes
 from swarmphys.analysis.metrics import coverage_report, free_space
-from swarmphys.analysis.reach import coverable
+from swarmphys.analysis.reach import body_reach, coverable, robot_region
 from swarmphys.analysis.voronoi import hexagonality, voronoi_cells
 from swarmphys.scenario.spec import Point, Scenario
 
@@ -105,8 +105,14 @@ def analyse(
     """The final figures of a network: positions (n, 2) of the alive robots, their ids (same
     order) and the neighbour pairs among them."""
     rep = coverage_report(scn, positions)
-    lost = coverable(scn, rep.uncovered) if len(rep.uncovered) else np.zeros(0, bool)
-    lost = ~lost
+    # An uncovered point is out of reach (9.3) when no robot could see it from anywhere it can
+    # get to, or when it lies where no robot's body can be (farther than R from every place a
+    # robot centre can get to): the slivers between specks and the notches of ragged walls of a
+    # raw map, which the grid check does not count among the reachable cells either.
+    lost = np.zeros(0, bool)
+    if len(rep.uncovered):
+        region = robot_region(scn)
+        lost = ~(coverable(scn, rep.uncovered, region) & body_reach(scn, rep.uncovered, region))
     unreachable = float(np.count_nonzero(lost)) * rep.cell * rep.cell
     reachable_samples = rep.n_samples - int(np.count_nonzero(lost))
     covered = rep.n_samples - len(rep.uncovered)

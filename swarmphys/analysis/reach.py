@@ -18,7 +18,7 @@ from shapely.ops import unary_union
 from swarmphys.analysis.metrics import free_space, visible
 from swarmphys.scenario.spec import Scenario
 
-__all__ = ["coverable", "robot_region"]
+__all__ = ["body_reach", "coverable", "robot_region"]
 
 
 def robot_region(scn: Scenario) -> Polygon | MultiPolygon:
@@ -62,6 +62,18 @@ def _stand_points(region: Polygon | MultiPolygon, spacing: float, near: np.ndarr
         return allp
     d, _ = cKDTree(near).query(allp, distance_upper_bound=r_v)
     return allp[np.isfinite(d)]
+
+
+def body_reach(scn: Scenario, samples: np.ndarray, region: Polygon | MultiPolygon) -> np.ndarray:
+    """(s,) bool: the sample point lies where a robot's body can be: within R of the robot
+    region. The rest of free space is the corners and slivers no body gets into: on raw SLAM
+    maps the notches of ragged walls and the gaps between specks narrower than a robot."""
+    samples = np.asarray(samples, dtype=float).reshape(-1, 2)
+    if not len(samples) or region.is_empty:
+        return np.zeros(len(samples), dtype=bool)
+    near = region.buffer(scn.robot.radius)
+    shapely.prepare(near)
+    return np.asarray(shapely.contains_xy(near, samples[:, 0], samples[:, 1]), dtype=bool)
 
 
 def coverable(scn: Scenario, samples: np.ndarray, region: Polygon | MultiPolygon | None = None) -> np.ndarray:

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from shapely.geometry import Point, box
 
 from swarmphys import load_scenario, run_coverage
+from swarmphys.analysis.assess import analyse
 from swarmphys.analysis.homology import betti_numbers, floor_holes
 from swarmphys.analysis.metrics import free_space, sample_grid
 from swarmphys.analysis.reach import coverable, robot_region
@@ -154,6 +155,20 @@ def test_unreachable_area_behind_a_narrow_slot() -> None:
     lost = ~coverable(scn, samples, region)
     assert lost.sum() * cell * cell == pytest.approx(SLOT_UNREACHABLE, rel=0.01)
     assert box(13.92, 3.0, 17.88, 6.96).contains(Point(samples[lost].mean(axis=0)))
+
+
+def test_an_uncovered_sliver_no_body_gets_into_is_unreachable() -> None:
+    """Catches counting a sliver narrower than a robot as reachable free space because a robot
+    standing at its mouth could see into it: on raw SLAM maps (the notches of ragged walls, the
+    gaps between specks) that made the project's coverage of the reachable read 0.94-0.97 where
+    the grid check, counting only cells a robot centre can reach, read 0.999. With one robot in
+    room A, the whole slot (0.3 wide, 2R = 0.4) is uncovered: all of it beyond R of where robot
+    centres get to is unreachable, not only the part beyond sight."""
+    scn = _scn(SLOT, base=(5.0, 5.0))
+    fa = analyse(scn, np.array([[5.0, 5.0]]), [0], [])
+    # the coverage samples are r_v / 25 = 0.12 apart: three rows of them run down the slot
+    assert fa.unreachable_area == pytest.approx(3.96**2 + 3.92 * 3 * 0.12, rel=0.01)
+    assert fa.unreachable_area > SLOT_UNREACHABLE + 0.8
 
 
 def test_run_reports_unreachable_area_and_coverage_of_the_rest() -> None:
