@@ -173,7 +173,9 @@ def test_an_uncovered_sliver_no_body_gets_into_is_unreachable() -> None:
 
 def test_run_reports_unreachable_area_and_coverage_of_the_rest() -> None:
     m = run_coverage(_scn(SLOT, base=(5.0, 5.0))).metrics
-    assert m["unreachable_area"] == pytest.approx(SLOT_UNREACHABLE, rel=0.03)
+    # no robot gets into the slot and none sees far into it from room A: all of it (beyond the
+    # mouth's R) is uncovered, and no robot body gets in, so it is unreachable with room B
+    assert m["unreachable_area"] == pytest.approx(3.96**2 + 3.92 * 0.3, rel=0.03)
     assert m["coverage_reachable"] >= 0.99 > m["coverage_fraction"]
     if m["complete"] and all(r["area"] - r["unreachable"] < 1e-9 for r in m["unreached"]):
         assert verdict(m) == f"complete ({m['unreachable_area']:.1f} m^2 unreachable)"
