@@ -106,9 +106,9 @@ def analyse(
     order) and the neighbour pairs among them."""
     rep = coverage_report(scn, positions)
     # An uncovered point is out of reach (9.3) when no robot could see it from anywhere it can
-    # get to, or when it lies where no robot's body can be (farther than R from every place a
-    # robot centre can get to): the slivers between specks and the notches of ragged walls of a
-    # raw map, which the grid check does not count among the reachable cells either.
+    # get to, or when no robot's body can come within R of it (farther than 2R from every place
+    # a robot centre can get to): the slivers between specks and the notches of ragged walls of
+    # a raw map, which the grid check does not count among the reachable cells either.
     lost = np.zeros(0, bool)
     if len(rep.uncovered):
         region = robot_region(scn)

@@ -65,13 +65,15 @@ def _stand_points(region: Polygon | MultiPolygon, spacing: float, near: np.ndarr
 
 
 def body_reach(scn: Scenario, samples: np.ndarray, region: Polygon | MultiPolygon) -> np.ndarray:
-    """(s,) bool: the sample point lies where a robot's body can be: within R of the robot
-    region. The rest of free space is the corners and slivers no body gets into: on raw SLAM
-    maps the notches of ragged walls and the gaps between specks narrower than a robot."""
+    """(s,) bool: the sample point lies within R of where a robot's body can be (2R of the robot
+    region). The rest of free space is the slivers no body comes near: on raw SLAM maps the
+    notches of ragged walls and the gaps between specks. The margin keeps a wall corner (within
+    R / sin(theta / 2) of the region, 1.41 R for a right angle, 2 R at 60 degrees), which a
+    round body never fills but every robot near it sees into, on the reachable side."""
     samples = np.asarray(samples, dtype=float).reshape(-1, 2)
     if not len(samples) or region.is_empty:
         return np.zeros(len(samples), dtype=bool)
-    near = region.buffer(scn.robot.radius)
+    near = region.buffer(2.0 * scn.robot.radius)
     shapely.prepare(near)
     return np.asarray(shapely.contains_xy(near, samples[:, 0], samples[:, 1]), dtype=bool)
 

@@ -162,20 +162,23 @@ def test_an_uncovered_sliver_no_body_gets_into_is_unreachable() -> None:
     standing at its mouth could see into it: on raw SLAM maps (the notches of ragged walls, the
     gaps between specks) that made the project's coverage of the reachable read 0.94-0.97 where
     the grid check, counting only cells a robot centre can reach, read 0.999. With one robot in
-    room A, the whole slot (0.3 wide, 2R = 0.4) is uncovered: all of it beyond R of where robot
-    centres get to is unreachable, not only the part beyond sight."""
+    room A, the whole slot (0.3 wide, 2R = 0.4) is uncovered: all of it beyond 2R of where robot
+    centres get to (a body's reach, R, past a body's edge) is unreachable, not only the part
+    beyond sight."""
     scn = _scn(SLOT, base=(5.0, 5.0))
     fa = analyse(scn, np.array([[5.0, 5.0]]), [0], [])
-    # the coverage samples are r_v / 25 = 0.12 apart: three rows of them run down the slot
-    assert fa.unreachable_area == pytest.approx(3.96**2 + 3.92 * 3 * 0.12, rel=0.01)
+    # the coverage samples are r_v / 25 = 0.12 apart: three rows of them run down the slot,
+    # reachable up to 2R past the robot region's tip at x = 9.8677
+    beyond = 13.92 - (9.8677 + 0.4)
+    assert fa.unreachable_area == pytest.approx(3.96**2 + beyond * 3 * 0.12, rel=0.01)
     assert fa.unreachable_area > SLOT_UNREACHABLE + 0.8
 
 
 def test_run_reports_unreachable_area_and_coverage_of_the_rest() -> None:
     m = run_coverage(_scn(SLOT, base=(5.0, 5.0))).metrics
-    # no robot gets into the slot and none sees far into it from room A: all of it (beyond the
-    # mouth's R) is uncovered, and no robot body gets in, so it is unreachable with room B
-    assert m["unreachable_area"] == pytest.approx(3.96**2 + 3.92 * 0.3, rel=0.03)
+    # no robot gets into the slot and none sees far into it from room A: all of it is
+    # uncovered, and no robot body comes within R of it past its mouth: unreachable with room B
+    assert m["unreachable_area"] == pytest.approx(3.96**2 + (13.92 - 10.27) * 0.3, rel=0.03)
     assert m["coverage_reachable"] >= 0.99 > m["coverage_fraction"]
     if m["complete"] and all(r["area"] - r["unreachable"] < 1e-9 for r in m["unreached"]):
         assert verdict(m) == f"complete ({m['unreachable_area']:.1f} m^2 unreachable)"
