@@ -43,7 +43,6 @@ class Placed:
     outcome: Outcome
     from_base: bool
     path: tuple[Point, ...] = ()  # where a wall-following drive went (to retrace)
-    start: Point | None = None  # where the driver stood before its drive (odometry's origin)
 
 
 class Deployment:
@@ -227,7 +226,7 @@ class Deployment:
         new_slot = self.planner.new_slot()
         self.planner.record_origin(new_slot, exp.item)
         ep.assign(new_slot, driver)
-        return Placed(exp, new_slot, driver, outcome, from_base, res.path, start)
+        return Placed(exp, new_slot, driver, outcome, from_base, res.path)
 
     def stop_view(
         self, rid: int, goal: Point, start: Point
@@ -286,24 +285,18 @@ class Deployment:
         ep.just_placed = placed[-1].driver
         self.perception.observe(changed)
         for p in placed:
-            if p.slot in self.planner.hop or p.slot not in ep.robot_at:
-                continue
-            if len(p.path) > 2:
+            if len(p.path) > 2 and p.slot not in self.planner.hop and p.slot in ep.robot_at:
                 self._reconnect(p)
-            elif p.start is not None and not p.from_base:
-                self._reconnect(replace(p, path=self._way_back(p.start, p.driver)))
         self.live.track(changed)
         for p in placed:
             if p.outcome.wall_touches and self.planner.rules == "thesis":
                 self.planner.record_walls(p.slot, p.outcome.wall_touches)
 
     def _reconnect(self, p: Placed) -> None:
-        """A driver placed where its last link was to the slot it left sees nobody if the push
-        could not refill that slot where it was (the mover went round a corner and got stuck, or
-        a wall bump beside the link held its body while the line of sight passed): it drives
-        back along its way (odometry) until it sees a robot of the network again, and its slot
-        is where it stops. The test drive kept a link to the network at every step (8.1.4); the
-        push is what broke it, so the new robot takes back as little of its drive as it must."""
+        """A wall follower placed where its last link was to the slot it left sees nobody if the
+        push could not refill that slot where it was (the mover went round a corner and got
+        stuck): it drives back along its way (odometry) until it sees a robot of the network
+        again, and its slot is where it stops."""
         ep = self.episode
         rid, hop = p.driver, self.planner.hop
         ep.moving = {rid}
@@ -353,8 +346,8 @@ class Deployment:
         return True
 
     def _way_back(self, start: Point, rid: int) -> tuple[Point, ...]:
-        """The straight drive of `rid` from `start`, as way points every 0.1 r_v (start first,
-        where it stands now last): a disc went along it, so a disc can go back along it."""
+        """Way points every 0.1 r_v on the straight line from `start` to where `rid` stands
+        (start first)."""
         end = self.episode.world.position(rid)
         n = max(1, math.ceil(math.dist(start, end) / (0.1 * self.episode.scn.robot.visibility)))
         dx, dy = end[0] - start[0], end[1] - start[1]
