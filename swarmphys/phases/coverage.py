@@ -164,11 +164,15 @@ class CoveragePhase:
         growth_from = max(GROWTH_MIN_SLOTS, GROWTH_FROM_BOUND * bound)
         t_start = time.perf_counter() if started is None else started
         stalled, closed = 0, len(planner.closed)
+        rejoins: dict[int, int] = {}  # slot -> attempts to rejoin the network (`Deployment.rejoin`)
         while True:
             self.removal.remove_redundant()
             exps = self._next_round()
             if not exps:
-                return self._fence_empty()
+                ended = self._fence_empty(rejoins)
+                if ended is None:  # a cut-off piece drove back into sight: deploy on
+                    continue
+                return ended
             why = budget.exceeded(
                 ep.deployed - len(ep.bases), planner.cycle, stalled, time.perf_counter() - t_start
             )
@@ -205,11 +209,15 @@ class CoveragePhase:
         self.timers.planner += time.perf_counter() - t0
         return exps
 
-    def _fence_empty(self) -> tuple[bool, str]:
-        """Nothing is left to try: complete, unless items are stranded or a base station stands
+    def _fence_empty(self, rejoins: dict[int, int]) -> tuple[bool, str] | None:
+        """Nothing is left to try: complete, unless items are stranded (then None while a cut-off
+        robot can still drive back into sight, `Deployment.rejoin`) or a base station stands
         alone. A robot with no neighbour has open sides all round (8.1.1's F0): when every drive
         from it was given up, the fence is not empty but nothing can fill it."""
         stranded = self.planner.stranded()
+        if stranded and self.deployment.rejoin(rejoins):
+            self.episode.say("a cut-off robot drives to rejoin the network")
+            return None
         if stranded:
             return False, f"network split: {stranded} open fence items no base station can reach"
         lone = [s for s in sorted(self.episode.bases) if not self.planner.neighbours(s)]

@@ -338,6 +338,51 @@ class Deployment:
         ep.slot_pos[p.slot] = ep.world.position(rid)
         self.perception.observe([p.slot])
 
+    def rejoin(self, tried: dict[int, int]) -> bool:
+        """The fence is empty where a base station reaches, but robots stand cut off from every
+        base station (`stranded`): a push left a link a hair beyond r_v, or a bump of wall beside
+        a link held a mover short of its slot. Each piece's robot nearest a robot the base
+        stations reach drives toward it, a tenth of r_v at a time, until the two see each other;
+        its slot is where it stops, and the fence test runs on the network joined again (the
+        network of 8.1 is connected; a piece no base station reaches is a piece no expansion can
+        ever leave). `tried` counts each slot's attempts (at most two). True if a robot drove."""
+        ep, hop = self.episode, self.planner.hop
+        cut = {s for s in ep.robot_at if s not in hop and s not in ep.bases}
+        linked = [s for s in ep.robot_at if s in hop]
+        pos = ep.world.position
+        pairs = sorted(
+            (math.dist(pos(ep.robot_at[s]), pos(ep.robot_at[t])), s, t)
+            for s in cut
+            if tried.get(s, 0) < 2
+            for t in linked
+            if ep.world.line_of_sight(pos(ep.robot_at[s]), pos(ep.robot_at[t]))
+        )
+        if not pairs:
+            return False
+        _, s, t = pairs[0]
+        tried[s] = tried.get(s, 0) + 1
+        rid, goal = ep.robot_at[s], ep.robot_at[t]
+        ep.moving = {rid}
+        t0 = time.perf_counter()
+        for q in self._way_back(pos(goal), rid)[-2::-1]:
+            if goal in ep.camera.neighbours(rid):
+                break
+            self.controller.move_all({rid: q})
+        self.timers.physics += time.perf_counter() - t0
+        ep.moving = set()
+        ep.slot_pos[s] = pos(rid)
+        self.perception.observe([s])
+        self.live.track([s])
+        return True
+
+    def _way_back(self, start: Point, rid: int) -> tuple[Point, ...]:
+        """Way points every 0.1 r_v on the straight line from `start` to where `rid` stands
+        (start first)."""
+        end = self.episode.world.position(rid)
+        n = max(1, math.ceil(math.dist(start, end) / (0.1 * self.episode.scn.robot.visibility)))
+        dx, dy = end[0] - start[0], end[1] - start[1]
+        return tuple((start[0] + dx * k / n, start[1] + dy * k / n) for k in range(n + 1))
+
     def push_paths(self, paths: list[tuple[int, ...]]) -> list[int]:
         """Every robot on each path moves one slot forward and a new robot leaves each path's base
         (8.1.4); the paths (one per base station) move in the same physics steps. Returns the
