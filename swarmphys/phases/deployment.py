@@ -19,7 +19,7 @@ import numpy as np
 from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, Outcome
 from swarmphys.analysis.footprints import Footprints
 from swarmphys.control.drives import Controller
-from swarmphys.control.result import DriveStatus
+from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.phases.episode import Episode
 from swarmphys.phases.homing_moves import HomingMoves
 from swarmphys.phases.live import LiveCoverage
@@ -198,16 +198,7 @@ class Deployment:
         start = ep.world.position(driver)
         ep.moving = {driver}
         t0 = time.perf_counter()
-        release = ep.bases.get(driver_slot)
-        keep_all = self.planner.rules == "thesis"
-        if exp.follow:  # a second chance: slide along and follow the walls it meets
-            res = self.controller.wall_drive(
-                driver, goal, keep, release=release, hand=exp.follow, inert=ep.dead.keys()
-            )
-        elif self.homing is not None:
-            res = self.homing.test_drive(exp, driver, keep_all, from_base)
-        else:
-            res = self.controller.test_drive(driver, goal, keep, release=release, keep_all=keep_all)
+        res = self._drive(exp, driver, goal, keep, from_base)
         status = res.status
         if status == DriveStatus.ROBOT and res.touched and all(t in ep.dead for t in res.touched):
             status = DriveStatus.INERT  # the body it touched answers no message: a dead robot (8.1.4)
@@ -252,6 +243,23 @@ class Deployment:
         self.planner.record_origin(new_slot, exp.item)
         ep.assign(new_slot, driver)
         return Placed(exp, new_slot, driver, outcome, from_base, res.path)
+
+    def _drive(
+        self, exp: Expansion, driver: int, goal: Point, keep: list[Point], from_base: bool
+    ) -> DriveResult:
+        """The test drive itself: the wall follower of a second chance, the homing one or the ideal."""
+        ep = self.episode
+        release = ep.bases.get(exp.path[-1])
+        keep_all = self.planner.rules == "thesis"
+        if exp.follow and self.homing is not None:  # the push that refills its slot reads it
+            self.homing.note_start(driver)
+        if exp.follow:  # a second chance: slide along and follow the walls it meets
+            return self.controller.wall_drive(
+                driver, goal, keep, release=release, hand=exp.follow, inert=ep.dead.keys()
+            )
+        if self.homing is not None:
+            return self.homing.test_drive(exp, driver, keep_all, from_base)
+        return self.controller.test_drive(driver, goal, keep, release=release, keep_all=keep_all)
 
     def stop_view(
         self, rid: int, goal: Point, start: Point

@@ -70,12 +70,11 @@ class HomingMoves:
         self.launched[newcomer] = base_robot
 
     # -- the test drive -------------------------------------------------------------------
-    def test_drive(self, exp: Expansion, driver: int, keep_all: bool, from_base: bool) -> DriveResult:
-        """Steer the test drive by the planner's bearings and the driver's camera (`guided`)."""
+    def note_start(self, driver: int) -> tuple[dict[int, float], dict[int, dict[int, float]]]:
+        """What the driver and the robots around it see of each other as it sets off (every
+        test drive, the wall follower's too: the push that refills its slot reads it). Returns
+        the driver's view and theirs."""
         ep = self.episode
-        role = exp.path[-1]
-        robot_of = {s: ep.robot_at[s] for s in (*exp.keep, *_slots(exp)) if s in ep.robot_at}
-        robot_of[role] = ep.robot_at[role] if from_base else driver
         own = self._view(driver)
         self.set_off[driver] = own
         around = [o for o in own if o in ep.slot_of and o not in ep.dead]
@@ -85,6 +84,15 @@ class HomingMoves:
             {o: v[driver] for o, v in views.items() if driver in v},
             {o: self._rotation(o, v, driver, own) for o, v in views.items() if driver in v},
         )
+        return own, views
+
+    def test_drive(self, exp: Expansion, driver: int, keep_all: bool, from_base: bool) -> DriveResult:
+        """Steer the test drive by the planner's bearings and the driver's camera (`guided`)."""
+        ep = self.episode
+        role = exp.path[-1]
+        robot_of = {s: ep.robot_at[s] for s in (*exp.keep, *_slots(exp)) if s in ep.robot_at}
+        robot_of[role] = ep.robot_at[role] if from_base else driver
+        own, views = self.note_start(driver)
 
         def message(other: int) -> dict[int, float]:
             theirs = views[other] if other in views else self._view(other)
