@@ -63,6 +63,7 @@ class HomingEnd:
     arrived: bool
     by_landmarks: bool
     travelled: float
+    way: Vector = (0.0, 0.0)  # its displacement by odometry, in its frame as it ended
 
 
 class _Track:
@@ -153,12 +154,46 @@ class Homing(Mover):
         return math.hypot(*self.odometry.displacement(rid)) > RELEASE_DISTANCE * self.robot.radius
 
     def _end(self, rid: int, tr: _Track, arrived: bool) -> HomingEnd:
-        if arrived and tr.goal.turn:
-            self.motors.turn(rid, tr.goal.turn)
-        travelled = math.hypot(*self.odometry.displacement(rid))
+        dx, dy = self.odometry.displacement(rid)
+        turn = tr.goal.turn if arrived else 0.0
+        if turn:
+            self.motors.turn(rid, turn)
+        c, s = math.cos(turn), math.sin(turn)  # the way, seen from the frame it turned to
         self.world.set_driven(rid, False)
         self.odometry.stop(rid)
-        return HomingEnd(arrived, tr.by_landmarks, travelled)
+        return HomingEnd(arrived, tr.by_landmarks, math.hypot(dx, dy), (c * dx + s * dy, -s * dx + c * dy))
+
+    def back_until(self, rid: int, way: Vector, watch: Collection[int], margin: float) -> bool:
+        """Drive back along `way` (its last displacement, own frame) by odometry until the camera
+        sees one of `watch`, then `margin` further (not past where the way began), so that the
+        link it found is not on the edge of sight. True when it sees one of them."""
+        length = math.hypot(*way)
+        if length <= 0.0:
+            return bool(self.camera.look(rid, watch).bearings)
+        u = (-way[0] / length, -way[1] / length)
+        speed = self.robot.max_speed(self.world.dt)
+        self.world.set_driven(rid, True)
+        self.odometry.start(rid)
+        goal, progress = length, Progress(self.robot.radius)
+        for _ in range(self.budget(length)):
+            dx, dy = self.odometry.displacement(rid)
+            gone = dx * u[0] + dy * u[1]
+            if goal == length and self.camera.look(rid, watch).bearings:
+                goal = min(length, gone + margin)
+            left = goal - gone
+            progress.update(left)
+            if left <= self.tolerance or progress.stalled(PUSH_STALL_STEPS):
+                break
+            v = (u[0] * min(speed, left / self.world.dt), u[1] * min(speed, left / self.world.dt))
+            cut = self.motors.command(rid, *v)
+            if math.hypot(*cut) < BLOCKED * math.hypot(*v):
+                self._round_body(rid, v)
+            self.step()
+            self.odometry.update(rid)
+        self.world.set_driven(rid, False)
+        self.odometry.stop(rid)
+        self.world.drain_touches()
+        return bool(self.camera.look(rid, watch).bearings)
 
     def _command(self, rid: int, tr: _Track) -> bool | None:
         """This step's wheel command for one mover; True / False when its homing is over

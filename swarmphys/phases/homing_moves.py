@@ -23,9 +23,13 @@ from swarmphys.control.homing import Homing, HomingEnd, HomingGoal
 from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.phases.episode import Episode
 
-__all__ = ["HomingMoves", "StartView"]
+__all__ = ["RECONNECT_MARGIN", "HomingMoves", "StartView"]
 
 Point = tuple[float, float]
+
+# A mover that drives back to find its path again goes this much further (times the reach) once
+# it sees it: a link found on the very edge of sight breaks at the next look.
+RECONNECT_MARGIN = 0.05
 
 
 @dataclass(frozen=True)
@@ -51,6 +55,7 @@ class HomingMoves:
         self.set_off: dict[int, dict[int, float]] = {}  # driver -> its view where it set off
         self.launched: dict[int, int] = {}  # a robot that left a base station -> its base robot
         self.lost = 0  # push movers that knew nothing of their goal and stayed
+        self.reconnected = 0  # push movers that saw nobody of their path and drove back
 
     # -- messages -------------------------------------------------------------------------
     def _view(self, rid: int) -> dict[int, float]:
@@ -144,6 +149,7 @@ class HomingMoves:
             ends[r] = HomingEnd(False, False, 0.0)
             if r in leaving:
                 self.homing.release_by_odometry(r, force=True)
+        self._reconnect(movers, dest, froms, ahead, ends)
         for r, d, f in zip(movers, dest, froms, strict=True):
             self.dead_reckoned += not ends[r].by_landmarks
             if ends[r].arrived:
@@ -151,6 +157,31 @@ class HomingMoves:
             self.errors.append(math.dist(ep.world.position(r), truth[r]))
         self.starts.clear()
         return {r: e.arrived for r, e in ends.items()}
+
+    def _reconnect(
+        self,
+        movers: list[int],
+        dest: list[int],
+        froms: list[int],
+        ahead: Mapping[int, int],
+        ends: Mapping[int, HomingEnd],
+    ) -> None:
+        """A mover that, the push over, does not see the robot behind it on its path (the one
+        that took the slot it left, or its base robot: a file of robots dead-reckoned apart,
+        collinear landmarks do not fix a place, 7.2.2) drives back along its way by odometry
+        until it sees it again. Movers are reconnected from the base end, so the chain to the
+        base station holds link by link (a mover left short of the one ahead is found by it)."""
+        ep = self.episode
+        taker = {d: r for r, d in zip(movers, dest, strict=True)}
+        for r, f in zip(movers, froms, strict=True):
+            behind = taker.get(f, ep.robot_at.get(f))
+            if behind is None or behind in ep.dead:
+                continue
+            watch = {behind}
+            if self.episode.camera.look(r, watch).bearings:
+                continue
+            self.reconnected += 1
+            self.homing.back_until(r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.reach)
 
     def _goal(self, r: int, q: int, exclude: set[int], length: float | None) -> HomingGoal | None:
         """Mover r's goal: predecessor q's view (now, or when it set off as a driver), turned
@@ -190,6 +221,7 @@ class HomingMoves:
             "placements_measured": len(errs),
             "dead_reckoned": self.dead_reckoned,
             "homing_lost": self.lost,
+            "reconnected": self.reconnected,
         }
 
 

@@ -89,6 +89,25 @@ def test_collinear_landmarks_cannot_fix_the_goal():
     assert not end.by_landmarks
 
 
+def test_a_mover_out_of_sight_drives_back_until_it_sees_the_robot_behind():
+    """The reconnect after a push: a mover that went too far along a file (out of its base-side
+    robot's sight) drives back along its odometry until it sees that robot, a margin further,
+    and no further than where it set off (catches a back-off in the wrong frame or direction,
+    one that stops short of sight, or one that overshoots its start)."""
+    w, disc, cam = world_with({1: (-6.0, 0.0)})
+    w.add_robot(50, *disc.build((-6.0 + 0.8 * R_V, 0.0), 1.1))
+    h = Homing(w, disc, cam, Odometry(w))
+    out = h.home_all({50: HomingGoal({}, -1.1, 0.5 * R_V)})[50]  # dead-reckons out of sight
+    assert out.arrived and not out.by_landmarks and not cam.look(50, [1]).bearings
+    assert h.back_until(50, out.way, [1], 0.05 * R_V)
+    gap = math.dist(w.position(50), (-6.0, 0.0))
+    assert 0.9 * R_V < gap < R_V
+    far = Homing(w, disc, cam, Odometry(w))
+    away = (-0.1 * R_V * math.cos(-1.1), -0.1 * R_V * math.sin(-1.1))  # back along world +x
+    assert not far.back_until(50, away, [99], 0.05 * R_V)  # a robot it never sees: the whole way
+    assert math.dist(w.position(50), (-6.0, 0.0)) == pytest.approx(gap + 0.1 * R_V, abs=0.02 * R_V)
+
+
 def test_homing_velocity_points_to_the_goal():
     """sum_j (u_j - u_j*) has a positive component toward the goal (the cost's descent)."""
     goal, here = np.array([0.0, 0.0]), np.array([1.0, -0.7])
