@@ -14,6 +14,6 @@ echo "== ruff format --check" >&2
 echo "== mypy" >&2
 "$BIN/mypy"
 echo "== pytest" >&2
-# Whole runs in parallel, one test file per worker (a file's runs share one cache): -n auto is a
-# worker per core.
-exec "$BIN/python" -m pytest -n auto --dist loadfile "$@"
+# Tests in parallel, a worker per core; the tests of one xdist group (the whole runs that share a
+# cache) stay on one worker.
+exec "$BIN/python" -m pytest -n auto --dist loadgroup "$@"

@@ -20,6 +20,9 @@ from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validat
 from swarmphys.state import state_dict, write_state
 from tests.runs.shared import cached_run
 
+# One worker runs this module (xdist --dist loadgroup), so its tests share each cached run.
+pytestmark = pytest.mark.xdist_group("test_run")
+
 FLOORS = sorted((Path(__file__).parents[1] / "floors").glob("*.toml"))
 PEER = [f"sim_00{k}" for k in range(1, 9)] + ["sim_009_reachable", "sim_custom"]
 
