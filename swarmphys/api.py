@@ -111,6 +111,7 @@ def run(
     state: str | os.PathLike[str] | None = None,
     trajectories: str | os.PathLike[str] | bool | None = None,
     every: int | None = None,
+    plan: FramePlan | None = None,
     fps: float = 30.0,
     duration: float = DEFAULT_DURATION,
     size: tuple[int, int] | None = None,
@@ -134,14 +135,18 @@ def run(
     every so many that the video lasts about ``duration`` seconds at ``fps`` (:func:`plan_frames`),
     the final frame held two seconds more. ``size`` is the box the frame fits in, at the floor's
     aspect ratio. ``result.ok`` says whether the run reached its goal (fence empty, at least
-    ``min_coverage`` of the reachable free space covered, every car at its target); ``stop`` is
+    ``min_coverage`` of the reachable free space covered, every car at its target); ``plan``
+    (from :func:`plan_frames`) spares the headless pass when the caller made one; ``stop`` is
     asked every physics step for a reason to end the run now (Ctrl-C in the CLI).
     """
     traj_path = trajectories if isinstance(trajectories, str | os.PathLike) else None
     _check_outputs(video=video, png=png, state=state, trajectories=traj_path)
     scn = load_any(scenario, **overrides)
-    plan = None
-    if every is None and (video is not None or on_snapshot is not None or bool(trajectories)):
+    if (
+        plan is None
+        and every is None
+        and (video is not None or on_snapshot is not None or bool(trajectories))
+    ):
         plan = plan_frames(scn, fps=fps, duration=duration, incremental=incremental)
     every = every if every is not None else plan.stride if plan is not None else 4
     recorder = TrajectoryRecorder(dt=DT) if trajectories else None

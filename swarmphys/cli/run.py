@@ -33,7 +33,7 @@ from swarmphys.cli.summary import summary_line
 from swarmphys.extras import require
 from swarmphys.phases.results import DEFAULT_MIN_COVERAGE
 from swarmphys.render.draw import speed_label
-from swarmphys.render.plan import fit_size
+from swarmphys.render.plan import FramePlan, fit_size
 from swarmphys.render.viewer import Viewer
 from swarmphys.scenario import (
     DEFAULT_SCENARIO,
@@ -131,7 +131,7 @@ def _check_out(path: str | None, name: str, no_video: bool) -> Path | None:
     return out
 
 
-def _plan(scn: Scenario, a: argparse.Namespace) -> int:
+def _plan(scn: Scenario, a: argparse.Namespace) -> FramePlan:
     """The frame stride: --every, or the one that fits --duration (a headless pass counts steps)."""
     update, close_bar = _progress(a.quiet, "plan (headless)")
     try:
@@ -144,7 +144,7 @@ def _plan(scn: Scenario, a: argparse.Namespace) -> int:
             f"{plan.seconds:.1f} s at {a.fps:g} frames/s ({speed_label(plan.speedup)})",
             file=sys.stderr,
         )
-    return plan.stride
+    return plan
 
 
 def _parse_event(text: str) -> EventSpec:
@@ -206,7 +206,8 @@ def _handler(a: argparse.Namespace) -> int:
         if Path(a.trajectories).suffix.lower() == ".parquet":
             require("sweep", "--trajectories FILE.parquet")
     driver = check_display("--view", "write a video instead with --out run.mp4") if a.view else None
-    every = a.every if a.every is not None or not (out or a.view or a.trajectories) else _plan(scn, a)
+    plan = None if a.every is not None or not (out or a.view or a.trajectories) else _plan(scn, a)
+    every = a.every if plan is None else plan.stride
     viewer = None
     if a.view:
         viewer = Viewer(scn, size=fit_size(scn, a.size), fps=a.fps, stride=every, driver=driver)
@@ -220,6 +221,7 @@ def _handler(a: argparse.Namespace) -> int:
                     state=a.state,
                     trajectories=a.trajectories,
                     every=every,
+                    plan=plan,
                     fps=a.fps,
                     size=a.size,
                     progress=update,

@@ -206,3 +206,19 @@ def test_bad_option_in_a_process_is_one_line_and_exit_2(tmp_path: Path) -> None:
         "swarmphys run: error: argument --radius: invalid float value: 'x' (see `swarmphys run --help`)"
     ]
     assert proc.stdout == "" and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_the_cli_video_follows_the_plan_it_printed(tmp_path: Path, monkeypatch) -> None:
+    """Mistake caught: `swarmphys run` planning the stride itself, then rendering every frame of
+    the idle cycles the plan hurries through (a video three times too long and slow to make)."""
+    import imageio_ffmpeg
+
+    from swarmphys.api import plan_frames
+    from swarmphys.scenario import load_scenario
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "--out", "v.mp4", "--quiet", "--fps", "10", "--duration", "4"]) == 0
+    plan = plan_frames(load_scenario("rect-25x20"), fps=10, duration=4)
+    frames, _ = imageio_ffmpeg.count_frames_and_secs(str(tmp_path / "v.mp4"))
+    assert plan.fast > 1 and frames == plan.frames + 20  # 20: the end held 2 s at 10 frames/s
