@@ -5,12 +5,13 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from swarmphys.phases.results import CoverageResult
 
-__all__ = ["FORMAT", "state_dict", "unwritable", "write_atomic", "write_state"]
+__all__ = ["FORMAT", "state_dict", "unwritable", "write_atomic", "write_atomic_with", "write_state"]
 
 FORMAT = "swarmphys-state/1"
 
@@ -57,12 +58,18 @@ def unwritable(path: str | os.PathLike[str]) -> str | None:
 
 def write_atomic(path: str | os.PathLike[str], text: str) -> Path:
     """Write text to a temporary file beside path, then rename it into place."""
+    return write_atomic_with(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+
+
+def write_atomic_with(path: str | os.PathLike[str], write: Callable[[str], object]) -> Path:
+    """`write(tmp)` fills a temporary file beside path, which is then renamed into place (on any
+    error it is removed: nothing half-written is left)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part", dir=path.parent)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        os.close(fd)
+        write(tmp)
         os.chmod(tmp, 0o644)  # mkstemp makes files private; a state file is for everyone
         os.replace(tmp, path)
     except BaseException:

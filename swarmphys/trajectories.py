@@ -14,6 +14,7 @@ snapshots) that also takes the run's per-cycle figures and its touch events. Thr
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import os
 from dataclasses import dataclass, field
@@ -22,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from swarmphys.phases.results import CYCLE_COLUMNS, ROBOT_COLUMNS, TOUCH_COLUMNS, Trajectories
 from swarmphys.snapshot import Snapshot
-from swarmphys.state import write_atomic
+from swarmphys.state import write_atomic, write_atomic_with
 
 if TYPE_CHECKING:  # pragma: no cover
     from swarmphys.world.physics import TouchEvent
@@ -149,17 +150,6 @@ def write_trajectories(traj: Trajectories, path: str | os.PathLike[str]) -> dict
     from swarmphys.extras import require
 
     require("sweep", "a Parquet trajectories file")
-    import tempfile
-
     for name, target in out.items():
-        fd, tmp = tempfile.mkstemp(prefix=target.name + ".", suffix=".part", dir=target.parent)
-        os.close(fd)
-        try:
-            frames[name].to_parquet(tmp, index=False)
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, target)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        write_atomic_with(target, functools.partial(frames[name].to_parquet, index=False))
     return out
