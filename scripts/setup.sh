@@ -13,8 +13,17 @@ STAMP="$ROOT/.venv/.swarmphys-installed${EXTRAS:+-${EXTRAS//,/-}}"
 if [ ! -f "$STAMP" ] || [ "$ROOT/pyproject.toml" -nt "$STAMP" ]; then
   echo "swarmphys: installing into $ROOT/.venv${EXTRAS:+ with extras [$EXTRAS]} (once) ..." >&2
   LOG="$ROOT/.venv/install.log"
-  if ! "$ROOT/.venv/bin/python" -m pip install --disable-pip-version-check -q \
-         -e "$ROOT${EXTRAS:+[$EXTRAS]}" >"$LOG" 2>&1; then
+  BIN="$ROOT/.venv/bin"
+  # uv installs the same packages as pip in a fraction of the time (parallel downloads, no
+  # per-package build steps); pip bootstraps it from PyPI once. SWARMPHYS_INSTALLER=pip, or a
+  # machine where uv cannot be had, installs with pip alone.
+  if [ "${SWARMPHYS_INSTALLER:-uv}" = uv ] && [ ! -x "$BIN/uv" ]; then
+    "$BIN/python" -m pip install --disable-pip-version-check -q uv >"$LOG" 2>&1 || true
+  fi
+  TARGET="$ROOT${EXTRAS:+[$EXTRAS]}"
+  if ! { [ "${SWARMPHYS_INSTALLER:-uv}" = uv ] && [ -x "$BIN/uv" ] &&
+         "$BIN/uv" pip install --python "$BIN/python" -q -e "$TARGET" >>"$LOG" 2>&1; } &&
+     ! "$BIN/python" -m pip install --disable-pip-version-check -q -e "$TARGET" >>"$LOG" 2>&1; then
     tail -n 30 "$LOG" >&2
     echo "swarmphys: installation failed; full log in $LOG" >&2
     exit 1

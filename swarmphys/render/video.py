@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -38,6 +39,19 @@ def _frame_size(frame: Any) -> tuple[int, int]:
         return (int(w), int(h))
     a = np.asarray(frame)
     return (int(a.shape[1]), int(a.shape[0]))
+
+
+def _is_xrgb_surface(frame: Any, size: tuple[int, int]) -> bool:
+    """A 32-bit pygame Surface of exactly ``size`` whose bytes are B, G, R, X with no row padding."""
+    if not _is_surface(frame) or tuple(frame.get_size()) != tuple(size):
+        return False
+    masks = tuple(frame.get_masks())[:3]
+    return bool(
+        frame.get_bytesize() == 4
+        and masks == (0xFF0000, 0xFF00, 0xFF)
+        and frame.get_pitch() == 4 * size[0]
+        and sys.byteorder == "little"
+    )
 
 
 def _to_rgb_array(frame: Any) -> np.ndarray:
@@ -128,8 +142,9 @@ class VideoWriter:
         self._frames = 0
         self._closed = False
         self._tmp: Path | None = _temp_path(self.path, f".part{ext}")
-        # MP4 state
+        # MP4 state: the encoder and the pixel format it reads (set by the first frame)
         self._gen: Any = None
+        self._pix_in: str | None = None
         # GIF state: (index, palette image) pairs, every k-th frame
         self._gif: list[tuple[int, Any]] = []
         self._gif_k = max(1, math.ceil(self.fps * GIF_MIN_DURATION_MS / 1000.0 - 1e-9))
@@ -182,14 +197,21 @@ class VideoWriter:
         self._frames += 1
 
     def _mp4_bytes(self, frame: Any) -> bytes | np.ndarray:
+        """The frame in the encoder's input format (:attr:`_pix_in`, fixed by the first frame)."""
         assert self._size is not None
         fw, fh = _frame_size(frame)
         tw, th = self._size
-        if _is_surface(frame) and (fw, fh) == (tw, th):
-            return pygame_module().image.tobytes(frame, "RGB")
+        if self._pix_in is None:
+            self._pix_in = "bgr0" if _is_xrgb_surface(frame, self._size) else "rgb24"
+        if self._pix_in == "bgr0" and _is_xrgb_surface(frame, self._size):
+            # The surface's own pixels, copied once: ten times faster than tobytes(..., "RGB"),
+            # and ffmpeg converts them to yuv420p anyway.
+            return bytes(frame.get_view("1"))
         a = _to_rgb_array(frame)
         # an odd size drops the spare row/column; anything else is resized
         a = a[:th, :tw] if tw <= fw <= tw + 1 and th <= fh <= th + 1 else _resize_rgb(a, (tw, th))
+        if self._pix_in == "bgr0":
+            a = np.dstack([a[:, :, ::-1], np.zeros(a.shape[:2], np.uint8)])
         return np.ascontiguousarray(a)
 
     def _add_mp4(self, frame: Any) -> None:
@@ -205,6 +227,7 @@ class VideoWriter:
                 codec="libx264",
                 quality=None,
                 macro_block_size=1,
+                pix_fmt_in=self._pix_in,
                 pix_fmt_out="yuv420p",
                 output_params=["-preset", self.preset, "-crf", str(self.crf)],  # yuv420p via pix_fmt_out
             )

@@ -151,6 +151,31 @@ def test_mp4_roundtrip(tmp_path, renderer):
     assert all(len(f) == SIZE[0] * SIZE[1] * 3 for f in frames)
 
 
+@pytest.mark.parametrize("first", ["surface", "array"])
+def test_mp4_keeps_colours_whichever_frame_comes_first(tmp_path, first):
+    """Catches swapped red and blue: surfaces go to the encoder as raw B, G, R, X bytes and
+    arrays as R, G, B; a video mixing both must show pure red as red in every frame."""
+    import imageio_ffmpeg
+    import pygame
+
+    size = (64, 48)
+    surface = pygame.Surface(size)
+    surface.fill((255, 0, 0))
+    array = np.zeros((size[1], size[0], 3), np.uint8)
+    array[:, :, 0] = 255
+    frames = [surface, array] if first == "surface" else [array, surface]
+    path = tmp_path / "red.mp4"
+    with open_writer(path, fps=10, size=size) as w:
+        for f in frames * 3:
+            w.add(f)
+    gen = imageio_ffmpeg.read_frames(str(path))
+    gen.__next__()
+    for raw in gen:
+        px = np.frombuffer(raw, np.uint8).reshape(size[1], size[0], 3)
+        r, g, b = px[size[1] // 2, size[0] // 2].astype(int)
+        assert r > 200 and g < 60 and b < 60, (r, g, b)
+
+
 def test_gif_frames(tmp_path, renderer):
     from PIL import Image
 
