@@ -14,8 +14,8 @@ if [ ! -f "$STAMP" ] || [ "$ROOT/pyproject.toml" -nt "$STAMP" ]; then
   echo "swarmphys: installing into $ROOT/.venv${EXTRAS:+ with extras [$EXTRAS]} (once) ..." >&2
   LOG="$ROOT/.venv/install.log"
   BIN="$ROOT/.venv/bin"
-  # uv installs the same packages as pip in a fraction of the time (parallel downloads, no
-  # per-package build steps); pip bootstraps it from PyPI once. SWARMPHYS_INSTALLER=pip, or a
+  # uv installs the same packages as pip in a fraction of the time (parallel downloads and
+  # installs); pip bootstraps it from PyPI once. SWARMPHYS_INSTALLER=pip, or a
   # machine where uv cannot be had, installs with pip alone.
   if [ "${SWARMPHYS_INSTALLER:-uv}" = uv ] && [ ! -x "$BIN/uv" ]; then
     "$BIN/python" -m pip install --disable-pip-version-check -q uv >"$LOG" 2>&1 || true

@@ -57,9 +57,10 @@ class MapReport:
             *self.warnings,
             f"free area {self.area:.1f} m^2 (map cells {self.pixel_area:.1f} m^2), "
             f"area bound {self.bound_area} robots{corridor}",
-            f"{self.obstacles} obstacles, {self.vertices} vertices (traced {self.vertices_traced}, "
-            f"simplified to {self.tolerance:.3g} m, {self.pinned} pinned by narrow passages, round "
-            "obstacles and repairs; no wall cell's centre in the floor)",
+            f"{self.obstacles} obstacles, {self.vertices} vertices: of {self.vertices_traced} traced, "
+            f"{self.pinned} held in place (by narrow passages, round obstacles and repairs) and the "
+            f"rest simplified to {self.tolerance:.3g} m, then points on straight runs dropped; "
+            "no wall cell's centre in the floor",
             self._specks(),
             f"narrowest passage kept: {narrow}",
             f"base station ({self.base[0]:.3f}, {self.base[1]:.3f}) ({how})",
