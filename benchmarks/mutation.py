@@ -1,239 +1,289 @@
-"""Mutation testing as a benchmark: how many mutants of swarmphys/algorithms/ and swarmphys/world.py
-survive the tests. Prints Markdown tables; progress goes to stderr.
+"""Mutation testing as a benchmark: for every module of the package but rendering and the CLI,
+how many of a sample of plausible mistakes (`benchmarks/mutants.py`) the tests notice.
 
-    .venv/bin/python benchmarks/mutation.py                       # mutmut, settings [tool.mutmut]
-    .venv/bin/python benchmarks/mutation.py --tests-from b76f82d  # the same, tests of a commit
-    .venv/bin/python benchmarks/mutation.py --known               # the six named mutants
-    .venv/bin/python benchmarks/mutation.py --known --only press,margin --all tests/runs/test_run.py
+    nice -n 15 .venv/bin/python benchmarks/mutation.py                    # 12 mutants a module
+    nice -n 15 .venv/bin/python benchmarks/mutation.py --per-module 40 --only swarmphys/phases
+    nice -n 15 .venv/bin/python benchmarks/mutation.py --tests-from 5f669db  # that commit's tests
+    .venv/bin/python benchmarks/mutation.py --coverage-data F --survivors S  # reuse a test map
 
-Everything runs on a temporary copy of the repository (the working tree's files; tests/ from
---tests-from when given), so no mutant and no mutmut state is left behind. The source is always
-the working tree's. mutmut (3.x) runs the fast test subset of pyproject.toml's [tool.mutmut] with
---hypothesis-seed=0, and only the tests that reach each mutated function; `--known` applies each
-named mutation in turn and runs the whole suite (-x: until the first failure, unless --all).
-Run it under `nice`: the machine is shared.
+Everything runs on temporary copies of the repository (the working tree's files; tests/ from
+--tests-from when given), one per job, so no mutant is left behind. First the whole suite runs
+once under coverage with a context per test: the map of which tests run which line. Then each
+mutant is written into a copy and only the tests that run its lines are run against it,
+stopping at the first failure: a failure or a timeout kills the mutant. The map holds the fast
+lane (`-m "not slow"`); with --with-runs the whole runs too, run after the fast tests up to
+--slow-budget seconds a mutant. A mutant no test runs survives as `unreached`.
+Mutants listed in `benchmarks/mutation_equivalent.toml` (with the reason they change nothing
+observable) are counted apart. Prints one Markdown row per module; progress goes to stderr.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
-import io
 import os
-import re
+import queue
 import shutil
 import subprocess
 import sys
-import tarfile
 import tempfile
+import threading
 import time
+import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from mutants import Mutant, mutants, sample
+
 ROOT = Path(__file__).resolve().parent.parent
+PY = str(ROOT / ".venv" / "bin" / "python")
+EXCLUDED = ("swarmphys/render/", "swarmphys/cli/")
+EQUIVALENT = ROOT / "benchmarks" / "mutation_equivalent.toml"
+PYTEST = ["-q", "-x", "-p", "no:cacheprovider", "-p", "no:xdist", "--hypothesis-seed=0", "--timeout=300"]
 
 
 @dataclass(frozen=True)
-class Mutant:
-    name: str
-    path: str
-    old: str
-    new: str
-    what: str
-
-
-MUTANTS = (
-    Mutant(
-        "press",
-        "swarmphys/world.py",
-        "self._event(rid, body, -n[0], -n[1], other)",
-        "self._event(rid, body, n[0], n[1], other)",
-        "the pressed-sensor index reversed (`World._press` passes n, not -n)",
-    ),
-    Mutant(
-        "ignore-press",
-        "swarmphys/control/straight.py",
-        "press = w.pressed(rid)",
-        "press = None",
-        "the controller ignores presses (`test_drive` never reads `w.pressed`)",
-    ),
-    Mutant(
-        "reach",
-        "swarmphys/metrics.py",
-        "reach = r_v + tile * math.sqrt(0.5) + 1e-9 * (1 + r_v)",
-        "reach = (r_v + tile * math.sqrt(0.5) + 1e-9 * (1 + r_v)) / 2",
-        "the wall-pruning reach of `metrics.coverage_report` halved",
-    ),
-    Mutant(
-        "connected",
-        "swarmphys/simulation.py",
-        r'"connected": [^\n]*(\n\s+if [^\n]*\n\s+else [^\n]*)?\n',
-        '"connected": True,\n',
-        "`connected` always True",
-    ),
-    Mutant(
-        "baseline",
-        "swarmphys/algorithms/coverage.py",
-        "self._push(EdgeItem(a, c, side))",
-        "pass",
-        "the `incremental=False` baseline queues no fence side",
-    ),
-    Mutant(
-        "margin",
-        "swarmphys/control/drives.py",
-        "margin: float = 0.97",
-        "margin: float = 0.90",
-        "controller margin 0.97 -> 0.90 (+16 % robots)",
-    ),
-)
+class Verdict:
+    mutant: Mutant
+    status: str  # killed, timeout, survived, unreached, equivalent
+    seconds: float
+    by: str = ""  # the test that failed
 
 
 def _copy_tree(dst: Path, tests_from: str | None) -> None:
-    """The tracked files of the working tree (as they are now), tests/ from a commit if asked."""
+    """The working tree's tracked and untracked files (not ignored ones) into dst."""
     files = subprocess.run(
-        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
-        cwd=ROOT,
-        check=True,
-        capture_output=True,
+        ["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=ROOT, capture_output=True, check=True
     ).stdout.split(b"\0")
-    for raw in files:
-        rel = raw.decode()
+    for f in files:
+        if not f:
+            continue
+        rel = f.decode()
+        if tests_from and rel.startswith("tests/"):
+            continue
         src = ROOT / rel
-        if not rel or (tests_from and rel.startswith("tests/")) or not os.path.lexists(src):
-            continue
-        target = dst / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        if src.is_symlink():
-            target.symlink_to(os.readlink(src))
-        else:
-            shutil.copy2(src, target)
+        if src.is_file():
+            (dst / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dst / rel)
     if tests_from:
-        tar = subprocess.run(
-            ["git", "archive", "--format=tar", tests_from, "tests"], cwd=ROOT, check=True, capture_output=True
+        archive = subprocess.run(
+            ["git", "archive", tests_from, "tests"], cwd=ROOT, capture_output=True, check=True
         ).stdout
-        with tarfile.open(fileobj=io.BytesIO(tar)) as tf:
-            tf.extractall(dst, filter="data")
-    (dst / ".venv").symlink_to(ROOT / ".venv")  # tests/test_checks.py runs scripts/test.sh
+        subprocess.run(["tar", "-x", "-C", str(dst)], input=archive, check=True)
 
 
-def _mutate(dst: Path, m: Mutant) -> None:
-    path = dst / m.path
-    text = path.read_text()
-    if m.name == "connected":
-        new, count = re.subn(m.old, m.new, text)
-    else:
-        count = text.count(m.old)
-        new = text.replace(m.old, m.new)
-    if count != 1:
-        raise SystemExit(f"mutant {m.name}: expected one match in {m.path}, found {count}")
-    path.write_text(new)
+def _env(tree: Path) -> dict[str, str]:
+    env = dict(os.environ, PYTHONPATH=str(tree), PYTHONDONTWRITEBYTECODE="1", SDL_VIDEODRIVER="dummy")
+    env.pop("CI", None)
+    return env
 
 
-def _run_known(
-    m: Mutant, tests_from: str | None, stop_first: bool, pytest_args: list[str]
-) -> tuple[bool, str, float]:
-    """Mutate a copy, run pytest there: (killed, the failing tests, seconds)."""
-    with tempfile.TemporaryDirectory(prefix=f"mutant-{m.name}-") as tmp:
-        dst = Path(tmp)
-        _copy_tree(dst, tests_from)
-        _mutate(dst, m)
-        env = dict(os.environ, PYTHONPATH=str(dst), SDL_VIDEODRIVER="dummy")
-        cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:randomly", "-p", "no:cacheprovider"]
-        cmd += ["--hypothesis-seed=0", "-rf", *(["-x"] if stop_first else []), *pytest_args]
-        t0 = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=dst, env=env, capture_output=True, text=True)
-        took = time.perf_counter() - t0
-    failed = [line.split()[1] for line in proc.stdout.splitlines() if line.startswith("FAILED ")]
-    if proc.returncode not in (0, 1):
-        failed = failed or [f"(pytest exit {proc.returncode})"]
-    killed = proc.returncode != 0
-    return killed, ", ".join(failed[:4]) + (f" (+{len(failed) - 4} more)" if len(failed) > 4 else ""), took
+def _coverage_map(tree: Path, jobs: int, with_runs: bool) -> Path:
+    """Run the suite once under coverage, one context per test function; the data file. The
+    whole runs (tests/runs/, marked slow) only `with_runs`: under coverage they take an hour."""
+    rc = tree / "covrc"
+    rc.write_text(
+        "[run]\nsource = swarmphys\ndynamic_context = test_function\nparallel = true\n"
+        f"patch = subprocess\ndata_file = {tree / '.coverage'}\n"
+    )
+    cov = str(ROOT / ".venv" / "bin" / "coverage")
+    args = ["-m", "pytest", "-q", "-p", "no:cacheprovider", "--hypothesis-seed=0", "-n", str(jobs)]
+    if not with_runs:
+        args += ["-m", "not slow"]
+    print(f"coverage map: the suite under coverage in {tree} ...", file=sys.stderr)
+    subprocess.run([cov, "run", f"--rcfile={rc}", *args, "--dist", "loadgroup"], cwd=tree, env=_env(tree))
+    subprocess.run([cov, "combine", f"--rcfile={rc}", "-q"], cwd=tree, env=_env(tree), check=True)
+    return tree / ".coverage"
 
 
-STATUSES = ("killed", "timeout", "survived", "no tests", "suspicious", "segfault", "skipped", "not checked")
+def _test_ids(tree: Path) -> dict[str, str]:
+    """Test module name (as coverage's contexts name it) -> its path in the tree."""
+    return {p.stem: str(p.relative_to(tree)) for p in (tree / "tests").rglob("test_*.py")}
 
 
-def _mutmut(tests_from: str | None, max_children: int, survivors: Path | None, workdir: Path | None) -> None:
-    """Run mutmut in a copy; one row per mutated file: mutants by status and the score.
+def _line_tests(data_file: Path, tree: Path) -> dict[str, dict[int, set[str]]]:
+    """Module path (swarmphys/...) -> line -> the pytest node ids of the tests that run it."""
+    import coverage
 
-    With `workdir` the copy is made there (or, when it already holds one, mutmut resumes in it,
-    re-running only what it has not finished) and kept."""
-    with tempfile.TemporaryDirectory(prefix="mutmut-") as tmp:
-        dst = workdir or Path(tmp)
-        if not (dst / "pyproject.toml").exists():
-            dst.mkdir(parents=True, exist_ok=True)
-            _copy_tree(dst, tests_from)
-        mutmut = str(ROOT / ".venv" / "bin" / "mutmut")
-        env = dict(os.environ, SDL_VIDEODRIVER="dummy")
-        t0 = time.perf_counter()
-        with open(dst / "mutmut.log", "a") as log:  # its progress spinner, kept out of the table
-            cmd = [mutmut, "run", "--max-children", str(max_children)]
-            proc = subprocess.run(cmd, cwd=dst, env=env, stdout=log)
-        if proc.returncode != 0:
-            sys.stderr.write((dst / "mutmut.log").read_text()[-3000:])
-            raise SystemExit(f"mutmut run failed with exit status {proc.returncode}")
-        took = time.perf_counter() - t0
-        out = subprocess.run(
-            [mutmut, "results", "--all", "true"], cwd=dst, env=env, check=True, capture_output=True, text=True
-        ).stdout
-    counts: dict[str, collections.Counter[str]] = collections.defaultdict(collections.Counter)
-    alive = []
-    for line in out.splitlines():
-        key, _, status = line.strip().rpartition(": ")
-        match = re.match(r"(.*?)\.x[_\u01c1]", key)  # module.x_function or module.xǁClassǁmethod
-        if not match:
-            continue
-        counts[match.group(1).replace(".", "/") + ".py"][status] += 1
-        if status == "survived":
-            alive.append(key)
-    if survivors:
-        survivors.write_text("".join(f"{k}\n" for k in alive))
-    print(f"Tests: {tests_from or 'working tree'}; mutmut over [tool.mutmut] only_mutate; {took:.0f} s\n")
-    print("| file | mutants | " + " | ".join(STATUSES) + " | score |")
-    print("|---|---|" + "---|" * len(STATUSES) + "---|")
-    total: collections.Counter[str] = collections.Counter()
-    for path in sorted(counts):
-        total.update(counts[path])
-        print(_row(path, counts[path]))
-    print(_row("**all**", total))
-    print("\nscore = (killed + timeout) / mutants; a timeout is a mutant that made the tests hang.")
+    data = coverage.CoverageData(str(data_file))
+    data.read()
+    paths = _test_ids(tree)
+    out: dict[str, dict[int, set[str]]] = {}
+    for f in data.measured_files():
+        rel = f[f.rindex("swarmphys/") :] if "swarmphys/" in f else f
+        by_line = data.contexts_by_lineno(f)
+        lines: dict[int, set[str]] = {}
+        for line, ctxs in by_line.items():
+            ids = set()
+            for c in ctxs:
+                mod, _, rest = c.partition(".")
+                if mod in paths and rest:
+                    ids.add(paths[mod] + "::" + rest.replace(".", "::"))
+            lines[line] = ids
+        out[rel] = lines
+    return out
 
 
-def _row(name: str, c: collections.Counter[str]) -> str:
-    n = sum(c.values())
-    score = (c["killed"] + c["timeout"]) / n if n else 0.0
-    return f"| {name} | {n} | " + " | ".join(str(c[s]) for s in STATUSES) + f" | {score:.1%} |"
+def _tests_for(m: Mutant, lines: dict[int, set[str]]) -> set[str]:
+    ids: set[str] = set()
+    for k in range(m.line, m.end_line + 1):
+        ids |= lines.get(k, set())
+    if not ids and m.line in lines:  # run at import only (a module constant): the module's tests
+        ids = set().union(*lines.values())
+    return ids
 
 
-def _known(tests_from: str | None, only: str | None, every: bool, pytest_args: list[str]) -> None:
-    chosen = [m for m in MUTANTS if not only or m.name in only.split(",")]
-    print(f"Tests: {tests_from or 'working tree'}; source: working tree, one mutation at a time.\n")
-    print("| mutant | file | what | killed | failing tests (first) | s |")
-    print("|---|---|---|---|---|---|")
-    for m in chosen:
-        print(f"mutant {m.name} ...", file=sys.stderr)
-        killed, failing, took = _run_known(m, tests_from, not every, pytest_args)
-        print(f"| {m.name} | {m.path} | {m.what} | {'yes' if killed else 'NO'} | {failing} | {took:.0f} |")
-        sys.stdout.flush()
+def _equivalent() -> dict[str, str]:
+    if not EQUIVALENT.exists():
+        return {}
+    table = tomllib.loads(EQUIVALENT.read_text())
+    return {e["mutant"]: e["why"] for e in table.get("equivalent", [])}
+
+
+def _run(tree: Path, ids: list[str], timeout: float) -> tuple[str, str]:
+    """killed / timeout / survived, and the first failing test."""
+    for d in (tree / ".hypothesis",):
+        shutil.rmtree(d, ignore_errors=True)
+    try:
+        proc = subprocess.run(
+            [PY, "-m", "pytest", *PYTEST, *ids],
+            cwd=tree,
+            env=_env(tree),
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
+    except subprocess.TimeoutExpired:
+        return "timeout", ""
+    if proc.returncode == 0:
+        return "survived", ""
+    failed = next(
+        (ln.split()[1] for ln in proc.stdout.splitlines() if ln.startswith(("FAILED", "ERROR"))), ""
+    )
+    return "killed", failed
+
+
+def _judge(m: Mutant, tree: Path, lines: dict[int, set[str]], slow_budget: float) -> Verdict:
+    t0 = time.perf_counter()
+    ids = sorted(_tests_for(m, lines))
+    if not ids:
+        return Verdict(m, "unreached", 0.0)
+    src = tree / m.path
+    original = src.read_bytes()
+    src.write_bytes(m.apply(original))
+    try:
+        fast = [i for i in ids if not i.startswith("tests/runs/")]
+        slow = [i for i in ids if i.startswith("tests/runs/")]
+        status, by = ("survived", "")
+        if fast:
+            status, by = _run(tree, fast, 600.0)
+        if status == "survived" and slow:
+            status, by = _run(tree, slow, slow_budget)
+            if status == "timeout":  # the budget ran out, not the mutant: nothing failed
+                status = "survived"
+    finally:
+        src.write_bytes(original)
+    return Verdict(m, status, time.perf_counter() - t0, by)
+
+
+def _score(c: collections.Counter[str]) -> float:
+    """Killed (a failure or a timeout) of the mutants judged, equivalent ones left out."""
+    judged = c["killed"] + c["timeout"] + c["survived"] + c["unreached"]
+    return (c["killed"] + c["timeout"]) / judged if judged else 1.0
+
+
+def _row(module: str, c: collections.Counter[str]) -> str:
+    judged = c["killed"] + c["timeout"] + c["survived"] + c["unreached"]
+    score = _score(c)
+    cells = [c["killed"] + c["timeout"], c["survived"], c["unreached"], c["equivalent"]]
+    return f"| {module} | {judged + c['equivalent']} | " + " | ".join(map(str, cells)) + f" | {score:.0%} |"
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--tests-from", help="take tests/ from this commit (e.g. b76f82d)")
-    ap.add_argument("--max-children", type=int, default=1, help="mutmut worker processes (default 1)")
-    ap.add_argument("--survivors", type=Path, help="write the names of surviving mutmut mutants here")
-    ap.add_argument("--workdir", type=Path, help="copy (or resume) in this folder and keep it")
-    ap.add_argument("--known", action="store_true", help="the named mutants instead of mutmut's")
-    ap.add_argument("--only", help="--known: comma-separated names: " + ",".join(m.name for m in MUTANTS))
-    ap.add_argument("--all", action="store_true", help="--known: run every test, list every failing one")
-    ap.add_argument("pytest_args", nargs="*", help="--known: passed on to pytest (e.g. a test file)")
+    ap.add_argument("--per-module", type=int, default=12, help="mutants drawn per module (default 12)")
+    ap.add_argument("--seed", type=int, default=0, help="the draw of mutants (default 0)")
+    ap.add_argument("--only", action="append", default=[], help="modules under this path (repeatable)")
+    ap.add_argument("--jobs", type=int, default=2, help="mutants judged at once (default 2)")
+    ap.add_argument("--slow-budget", type=float, default=120.0, help="seconds of whole runs per mutant")
+    ap.add_argument("--tests-from", help="a commit whose tests/ to use instead of the working tree's")
+    ap.add_argument("--with-runs", action="store_true", help="map the whole runs too (about an hour)")
+    ap.add_argument("--coverage-data", type=Path, help="a combined coverage file to reuse as the test map")
+    ap.add_argument("--survivors", type=Path, help="write the surviving mutants here, one per line")
     a = ap.parse_args()
-    if a.known:
-        _known(a.tests_from, a.only, a.all, a.pytest_args)
-    else:
-        _mutmut(a.tests_from, a.max_children, a.survivors, a.workdir)
+    equivalent = _equivalent()
+    with tempfile.TemporaryDirectory(prefix="mutation-") as tmp:
+        trees = [Path(tmp) / f"w{k}" for k in range(max(1, a.jobs))]
+        for t in trees:
+            _copy_tree(t, a.tests_from)
+        data = a.coverage_data or _coverage_map(trees[0], max(1, a.jobs), a.with_runs)
+        line_map = _line_tests(data, trees[0])
+        modules = sorted(
+            str(p.relative_to(trees[0]))
+            for p in (trees[0] / "swarmphys").rglob("*.py")
+            if not str(p.relative_to(trees[0])).startswith(EXCLUDED)
+        )
+        if a.only:
+            modules = [m for m in modules if any(m.startswith(o) for o in a.only)]
+        todo: list[Mutant] = []
+        for mod in modules:
+            todo += sample(mutants(mod, (trees[0] / mod).read_bytes()), a.per_module, a.seed)
+        print(f"{len(todo)} mutants of {len(modules)} modules, {a.jobs} at once", file=sys.stderr)
+        work: queue.Queue[Mutant] = queue.Queue()
+        for m in todo:
+            work.put(m)
+        verdicts: list[Verdict] = []
+        lock = threading.Lock()
+        t0 = time.perf_counter()
+
+        def worker(tree: Path) -> None:
+            while True:
+                try:
+                    m = work.get_nowait()
+                except queue.Empty:
+                    return
+                if m.key in equivalent:
+                    v = Verdict(m, "equivalent", 0.0)
+                else:
+                    v = _judge(m, tree, line_map.get(m.path, {}), a.slow_budget)
+                with lock:
+                    verdicts.append(v)
+                    n = len(verdicts)
+                    print(
+                        f"[{n}/{len(todo)} {time.perf_counter() - t0:.0f} s] {v.status}: {m.key}",
+                        file=sys.stderr,
+                    )
+
+        threads = [threading.Thread(target=worker, args=(t,)) for t in trees]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+    took = time.perf_counter() - t0
+    by_mod: dict[str, collections.Counter[str]] = collections.defaultdict(collections.Counter)
+    for v in verdicts:
+        by_mod[v.mutant.path][v.status] += 1
+    total: collections.Counter[str] = collections.Counter()
+    print(
+        f"Tests: {a.tests_from or 'working tree'}; {a.per_module} mutants a module "
+        f"(seed {a.seed}); {took:.0f} s\n"
+    )
+    print("| module | mutants | killed | survived | unreached | equivalent | killed of the rest |")
+    print("|---|---|---|---|---|---|---|")
+    for mod in modules:
+        print(_row(mod, by_mod[mod]))
+        total.update(by_mod[mod])
+    print(_row("**all**", total))
+    below = [m for m in modules if by_mod[m] and _score(by_mod[m]) < 0.9]
+    print(f"\nModules under 90 %: {len(below)} of {len(modules)}")
+    survivors = sorted(
+        (v for v in verdicts if v.status in ("survived", "unreached")), key=lambda v: v.mutant.key
+    )
+    if a.survivors:
+        a.survivors.write_text("".join(f"{v.status}: {v.mutant.key} -> {v.mutant.text}\n" for v in survivors))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    raise SystemExit(main())
