@@ -52,9 +52,7 @@ def test_each_kind_of_mistake_is_made_and_leaves_the_rest_of_the_file():
     assert "return (a == b)" in texts["Not dropped@10"]
     assert "if (not (a < LIMIT and b >= 0.0)):" in texts["condition negated@8"]
     for text in texts.values():  # one change, everything else byte for byte
-        changed = [
-            (x, y) for x, y in zip(SOURCE.splitlines(), text.splitlines(), strict=True) if x != y
-        ]
+        changed = [(x, y) for x, y in zip(SOURCE.splitlines(), text.splitlines(), strict=True) if x != y]
         assert len(changed) == 1
         ast.parse(text)
 
