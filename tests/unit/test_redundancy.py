@@ -11,7 +11,6 @@ from hypothesis import strategies as st
 
 from swarmphys import load_scenario
 from swarmphys.algorithms.redundancy import (
-    INSIDE_MARGIN,
     Without,
     degenerate_middle,
     inside_simplex,
@@ -43,6 +42,12 @@ def _bary_inside(q, a, b, c) -> bool:
 
 coord = st.floats(-5, 5)
 
+# The documented tolerances (module docstring of algorithms/redundancy.py), written out here so
+# that the oracles do not move with the module: 1 degree short of pi inside, 3 degrees of pi
+# for a degenerate triple.
+INSIDE_MARGIN = math.radians(1.0)
+DEGENERATE_TOL = math.radians(3.0)
+
 
 @pytest.mark.slow
 @settings(max_examples=200, deadline=None)
@@ -64,6 +69,29 @@ def test_inside_simplex_is_the_angle_sum_test(pts, heads) -> None:
         assert biggest < math.pi - INSIDE_MARGIN + 1e-9
     elif _bary_inside(q, a, b, c):
         assert biggest >= math.pi - INSIDE_MARGIN - 1e-9  # only points (almost) on an edge are refused
+
+
+@pytest.mark.parametrize(("off_deg", "inside"), [(0.8, False), (1.2, True), (5.0, True)])
+def test_a_robot_near_an_edge_is_inside_only_a_degree_short_of_pi(off_deg, inside) -> None:
+    """Catches a margin that moved (0 or 2 degrees instead of 1) or whose sign turned: q sits
+    just inside the edge a-b of a big triangle, so that it sees a and b pi - (off) apart; the
+    random property above almost never puts a point within a degree of an edge."""
+    a, b, c = (-10.0, 0.0), (10.0, 0.0), (0.0, 20.0)
+    # at height h above the middle of a-b, q sees a and b 2 atan(10 / h) apart
+    h = 10.0 * math.tan(math.radians(off_deg) / 2.0)
+    pos = {0: (0.0, h), 1: a, 2: b, 3: c}
+    bs = bearings(pos, 100.0, {0: 0.4, 1: -1.0, 2: 2.2, 3: 0.1})
+    assert inside_simplex(bs, 0, 1, 2, 3) is inside
+
+
+@pytest.mark.parametrize(("off_deg", "degenerate"), [(2.5, True), (3.5, False), (0.0, True)])
+def test_a_triple_is_degenerate_within_three_degrees_of_a_line(off_deg, degenerate) -> None:
+    """Catches a degenerate tolerance that moved (1 or 5 degrees) or a comparison turned: the
+    middle robot sees its two neighbours pi - (off) apart."""
+    h = 2.0 * math.tan(math.radians(off_deg) / 2.0)
+    pos = {1: (0.0, 0.0), 2: (2.0, h), 3: (4.0, 0.0)}
+    bs = bearings(pos, 5.0, {1: 0.3, 2: -1.2, 3: 2.0})
+    assert degenerate_middle(bs, 2, 1, 3) is degenerate
 
 
 def test_middle_of_three_collinear_robots_is_found() -> None:
@@ -164,8 +192,6 @@ def test_a_move_that_makes_a_bare_new_link_opens_a_hole() -> None:
 def _useless_oracle(pos, q, r) -> bool:
     """Brute force on coordinates: a linked pair seen about pi apart (acos), or a linked triple
     holding q with every angle at q short of pi by the margin."""
-    from swarmphys.algorithms.redundancy import DEGENERATE_TOL
-
     ns = [k for k in pos if k != q and math.dist(pos[k], pos[q]) < r]
     linked = {(i, k) for i in ns for k in ns if i != k and math.dist(pos[i], pos[k]) < r}
 
