@@ -61,6 +61,40 @@ def test_square_lattice_has_no_hexagons() -> None:
     assert {c.sides for c in cells if c.interior} == {4}
 
 
+def _sides_by_brute_force(pts: np.ndarray) -> dict[int, int]:
+    """Sides of each point's Voronoi cell longer than a tenth of the median nearest-neighbour
+    spacing (the documented rule), from scipy's ridges and a pairwise-distance spacing."""
+    from scipy.spatial import Voronoi
+
+    d = np.sqrt(((pts[:, None] - pts[None]) ** 2).sum(-1))
+    np.fill_diagonal(d, np.inf)
+    spacing = float(np.median(d.min(axis=1)))
+    vor = Voronoi(pts)
+    sides: dict[int, int] = {}
+    for (a, b), rv in zip(vor.ridge_points, vor.ridge_vertices, strict=True):
+        if -1 not in rv and math.dist(vor.vertices[rv[0]], vor.vertices[rv[1]]) > 0.1 * spacing:
+            sides[a] = sides.get(a, 0) + 1
+            sides[b] = sides.get(b, 0) + 1
+    return sides
+
+
+@pytest.mark.parametrize("scale", [1.0, 10.0, 0.1])
+def test_short_edges_are_not_sides_on_a_jittered_square_lattice(scale: float) -> None:
+    """Catches a minimum edge that moved (0.05 or 0.15 of the spacing instead of 0.1), that is
+    not scaled by the spacing, or that is gone: a perfect lattice hides all three, because its
+    Voronoi vertices where four cells meet give edges of exactly zero length. Jittered by 5 % of
+    the spacing, those vertices split into short edges around the threshold."""
+    rng = np.random.default_rng(1)
+    xs = np.arange(0.5, 10, 1.0)
+    pts = (np.array([(x, y) for x in xs for y in xs]) + rng.normal(0.0, 0.05, (100, 2))) * scale
+    cells = voronoi_cells(_room(10 * scale, 10 * scale), pts)
+    oracle = _sides_by_brute_force(pts)
+    inner = [c for c in cells if c.interior]
+    assert len(inner) == 64
+    assert all(c.sides == oracle[c.index] for c in inner)
+    assert sum(c.sides != 4 for c in inner) >= 10  # some short edges are long enough to count
+
+
 def test_cells_tile_free_space_around_an_obstacle() -> None:
     scn = _room(10, 10, obstacles=(((4.0, 4.0), (6.0, 4.0), (6.0, 6.0), (4.0, 6.0)),))
     rng = np.random.default_rng(0)
