@@ -63,6 +63,28 @@ def test_limits_hold_for_any_inputs(inputs: list[tuple[float, float]]) -> None:
         s = nxt
 
 
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_steering_held_hard_over_stops_at_forty_degrees_four_degrees_a_step(sign: float) -> None:
+    """Catches a steering limit or a steering-rate limit that moved or is not applied: random
+    inputs above never hold the wheel long enough to reach the limit. Table 7.1's car (40
+    degrees, 120 degrees per second) at 30 steps a second turns its wheels 4 degrees a step and
+    stops at 40 degrees, after ten steps; the circle it then drives has radius 1.5 R / tan 40."""
+    s, dt = CarState(0.0, 0.0, 0.0), 1.0 / 30.0
+    for k in range(1, 16):
+        s = MODEL.step(s, 0.2, sign * 100.0, dt)
+        assert s.gamma == pytest.approx(sign * math.radians(min(4.0 * k, 40.0)), abs=1e-12)
+    assert MODEL.min_turn_radius == pytest.approx(1.5 * R / math.tan(math.radians(40.0)))
+    rho = _centre(s, MODEL)[2]
+    assert rho == pytest.approx(0.4469, abs=1e-4)
+
+
+def test_speed_is_held_within_four_radii_a_second_forward_and_two_back() -> None:
+    """Catches speed limits that moved or swapped (the defaults: 4 R/s forward, half of it back)."""
+    for v, expected in [(10.0, 4 * R), (-10.0, -2 * R), (0.3, 0.3), (-0.3, -0.3)]:
+        s = MODEL.step(CarState(0.0, 0.0, 0.0), v, 0.0, 1.0)
+        assert s.x == pytest.approx(expected) and s.y == pytest.approx(0.0)
+
+
 def test_reverse_limit_is_the_backward_speed() -> None:
     s = MODEL.step(CarState(0.0, 0.0, 0.0), -10.0, 0.0, 1.0)
     assert s.x == pytest.approx(-MODEL.max_reverse) and MODEL.max_reverse == pytest.approx(
