@@ -39,3 +39,19 @@ def test_installed_extras_pass() -> None:
     installs sweep and maps)."""
     extras.require("sweep", "x")
     extras.require("maps", "x")
+
+
+def test_importing_the_package_or_running_the_cli_brings_no_optional_extra() -> None:
+    """Catches an extra's module imported at the package's top (a `TYPE_CHECKING` guard lost,
+    an eager import of the sweep): `import swarmphys` and `swarmphys run --help` must work with
+    the runtime alone, so neither may load pandas, Dask, pyarrow, matplotlib or scikit-image."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, swarmphys, swarmphys.cli.app\n"
+        "heavy = ('pandas', 'dask', 'distributed', 'pyarrow', 'matplotlib', 'skimage')\n"
+        "print(sorted(m for m in heavy if m in sys.modules))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout
