@@ -561,3 +561,26 @@ def test_baseline_run_completes_like_the_incremental_one(floor):
     inc, base = run_coverage(scn).metrics, run_coverage(scn, incremental=False).metrics
     assert base["complete"] and base["connected"] and base["coverage_fraction"] >= 0.99
     assert base["robots"] == inc["robots"]  # ties go differently, the count does not (here)
+
+
+def test_deployment_steps_count_rounds_of_all_bases_at_once() -> None:
+    """Catches a step counter that does not count (or counts down) when several base stations
+    deploy in parallel (8.1.5, 9.4): a step places at most one robot per base station, so two
+    bases need at least half as many steps as robots they placed, and fewer steps than one base
+    in the same room."""
+    from swarmphys import run_coverage
+
+    def room(bases):
+        return Scenario(
+            name="two", boundary=((0, 0), (12, 0), (12, 6), (0, 6)), base_stations=bases,
+            robot=RobotSpec(0.2, 2.5),
+        )  # fmt: skip
+
+    one = run_coverage(room(((1.0, 3.0),)), dispatch=False)
+    two = run_coverage(room(((1.0, 3.0), (11.0, 3.0))), dispatch=False)
+    assert one.complete and two.complete
+    placed_two = two.metrics["deployed"] - 2
+    assert 2 * two.metrics["steps"] >= placed_two > 0
+    assert one.metrics["steps"] >= one.metrics["deployed"] - 1
+    assert two.metrics["steps"] < one.metrics["steps"]
+    assert len(two.cycles) <= two.metrics["steps"]
