@@ -79,49 +79,59 @@ def _env(tree: Path) -> dict[str, str]:
     return env
 
 
+# A pytest plugin for the coverage run: each test's lines recorded under its node id. (Coverage's
+# own `dynamic_context = test_function` names a Hypothesis test after the engine's method
+# `test_function`, which loses every property test.)
+_CONTEXTS = """import coverage
+
+
+def _switch(name):
+    cov = coverage.Coverage.current()
+    if cov is not None:
+        cov.switch_context(name)
+
+
+def pytest_runtest_setup(item):
+    _switch(item.nodeid)
+
+
+def pytest_runtest_teardown(item):
+    _switch("")
+"""
+
+
 def _coverage_map(tree: Path, jobs: int, with_runs: bool) -> Path:
-    """Run the suite once under coverage, one context per test function; the data file. The
-    whole runs (tests/runs/, marked slow) only `with_runs`: under coverage they take an hour."""
+    """Run the suite once under coverage, one context per test (its node id); the data file.
+    The whole runs (tests/runs/, marked slow) only `with_runs`."""
     rc = tree / "covrc"
     rc.write_text(
-        "[run]\nsource = swarmphys\ndynamic_context = test_function\nparallel = true\n"
-        f"patch = subprocess\ndata_file = {tree / '.coverage'}\n"
+        f"[run]\nsource = swarmphys\nparallel = true\npatch = subprocess\ndata_file = {tree / '.coverage'}\n"
     )
+    (tree / "mutation_contexts.py").write_text(_CONTEXTS)
     cov = str(ROOT / ".venv" / "bin" / "coverage")
-    args = ["-m", "pytest", "-q", "-p", "no:cacheprovider", "--hypothesis-seed=0", "-n", str(jobs)]
+    args = ["-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "mutation_contexts", "--hypothesis-seed=0"]
+    args += ["-n", str(jobs), "--dist", "loadgroup"]
     if not with_runs:
         args += ["-m", "not slow"]
     print(f"coverage map: the suite under coverage in {tree} ...", file=sys.stderr)
-    subprocess.run([cov, "run", f"--rcfile={rc}", *args, "--dist", "loadgroup"], cwd=tree, env=_env(tree))
+    subprocess.run([cov, "run", f"--rcfile={rc}", *args], cwd=tree, env=_env(tree))
     subprocess.run([cov, "combine", f"--rcfile={rc}", "-q"], cwd=tree, env=_env(tree), check=True)
     return tree / ".coverage"
 
 
-def _test_ids(tree: Path) -> dict[str, str]:
-    """Test module name (as coverage's contexts name it) -> its path in the tree."""
-    return {p.stem: str(p.relative_to(tree)) for p in (tree / "tests").rglob("test_*.py")}
-
-
-def _line_tests(data_file: Path, tree: Path) -> dict[str, dict[int, set[str]]]:
+def _line_tests(data_file: Path) -> dict[str, dict[int, set[str]]]:
     """Module path (swarmphys/...) -> line -> the pytest node ids of the tests that run it."""
     import coverage
 
     data = coverage.CoverageData(str(data_file))
     data.read()
-    paths = _test_ids(tree)
     out: dict[str, dict[int, set[str]]] = {}
     for f in data.measured_files():
         rel = f[f.rindex("swarmphys/") :] if "swarmphys/" in f else f
-        by_line = data.contexts_by_lineno(f)
-        lines: dict[int, set[str]] = {}
-        for line, ctxs in by_line.items():
-            ids = set()
-            for c in ctxs:
-                mod, _, rest = c.partition(".")
-                if mod in paths and rest:
-                    ids.add(paths[mod] + "::" + rest.replace(".", "::"))
-            lines[line] = ids
-        out[rel] = lines
+        out[rel] = {
+            line: {c for c in ctxs if c.startswith("tests/")}
+            for line, ctxs in data.contexts_by_lineno(f).items()
+        }
     return out
 
 
@@ -218,7 +228,7 @@ def main() -> int:
         for t in trees:
             _copy_tree(t, a.tests_from)
         data = a.coverage_data or _coverage_map(trees[0], max(1, a.jobs), a.with_runs)
-        line_map = _line_tests(data, trees[0])
+        line_map = _line_tests(data)
         modules = sorted(
             str(p.relative_to(trees[0]))
             for p in (trees[0] / "swarmphys").rglob("*.py")
