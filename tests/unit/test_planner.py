@@ -584,3 +584,30 @@ def test_deployment_steps_count_rounds_of_all_bases_at_once() -> None:
     assert one.metrics["steps"] >= one.metrics["deployed"] - 1
     assert two.metrics["steps"] < one.metrics["steps"]
     assert len(two.cycles) <= two.metrics["steps"]
+
+
+def test_edge_kinds_fence_obstacle_frozen_and_normal_of_a_hand_built_network() -> None:
+    """Catches a fence classification that swaps its cases (8.1.2, Fig. 9.1's colours): two
+    triangles 1-2-3 and 1-2-4 share the edge 1-2, which has a 2-simplex on both sides; every
+    outer edge has one open side. Open and untried: fence; tried and closed: obstacle; covered
+    on both sides: normal, or frozen when both ends are near a base (8.1.4, f_distance 4: at
+    most 2 hops)."""
+    from swarmphys.algorithms.fence import edge_kinds
+    from swarmphys.snapshot import EdgeKind
+
+    pos = {1: (0.0, 0.0), 2: (1.0, 0.0), 3: (0.5, 0.8), 4: (0.5, -0.8)}
+    b = bearings(pos, 1.2)
+    assert 4 not in b[3]  # 1.6 apart: the two triangles share only the edge 1-2
+    outer = [(1, 3), (2, 3), (1, 4), (2, 4)]
+    sides = {e: uncovered_sides(b, *e, 1e-9) for e in outer}
+    assert all(len(s) == 1 for s in sides.values()) and uncovered_sides(b, 1, 2, 1e-9) == []
+    far = {1: 5, 2: 5, 3: 6, 4: 6}
+    kinds = edge_kinds(b, {}, set(), far, 4, 1e-9)
+    assert kinds[(1, 2)] == EdgeKind.NORMAL
+    assert all(kinds[e] == EdgeKind.FENCE for e in outer)
+    closed = {EdgeItem(1, 3, sides[(1, 3)][0])}
+    kinds = edge_kinds(b, {}, closed, far, 4, 1e-9)
+    assert kinds[(1, 3)] == EdgeKind.OBSTACLE and kinds[(2, 3)] == EdgeKind.FENCE
+    near = {1: 1, 2: 2, 3: 3, 4: 3}
+    assert edge_kinds(b, {}, set(), near, 4, 1e-9)[(1, 2)] == EdgeKind.FROZEN
+    assert edge_kinds(b, {}, set(), {**near, 2: 3}, 4, 1e-9)[(1, 2)] == EdgeKind.NORMAL
