@@ -611,3 +611,27 @@ def test_edge_kinds_fence_obstacle_frozen_and_normal_of_a_hand_built_network() -
     near = {1: 1, 2: 2, 3: 3, 4: 3}
     assert edge_kinds(b, {}, set(), near, 4, 1e-9)[(1, 2)] == EdgeKind.FROZEN
     assert edge_kinds(b, {}, set(), {**near, 2: 3}, 4, 1e-9)[(1, 2)] == EdgeKind.NORMAL
+
+
+@pytest.mark.parametrize(
+    ("second_deg", "thesis", "expected"),
+    [
+        # gaps of 195 and 165 degrees, 30-degree directions: only 90 degrees into the first gap
+        # is more than 80 degrees from both of its neighbours
+        (195.0, False, [(1, 3)]),
+        (195.0, True, []),  # the thesis probes only a gap of at least 240 degrees
+        (250.0, False, [(1, 3), (1, 4), (1, 5)]),  # 90, 120 and 150 of the 250-degree gap
+        (250.0, True, [(1, 3), (1, 4), (1, 5)]),
+    ],
+)
+def test_lone_direction_probes_keep_eighty_degrees_from_every_neighbour(second_deg, thesis, expected):
+    """Catches a probe sent too near a neighbour (the 80-degree exclusion of 8.1.4 lost, turned
+    or measured from one side only) or a thesis gap threshold that moved; worked out by hand for
+    a robot with two unlinked neighbours at 0 and `second_deg` degrees."""
+    from swarmphys.algorithms.gaps import gap_items
+
+    b = {0: {1: 0.0, 2: math.radians(second_deg)}, 1: {0: math.pi}, 2: {0: 0.3}}
+    got = [(g.ref, g.m) for g in gap_items(b, 0, 12, thesis, 1e-9)]
+    assert got == expected
+    lone = gap_items({0: {}}, 0, 12, thesis, 1e-9)
+    assert [(g.ref, g.m) for g in lone] == [(-1, m) for m in range(12)]  # no neighbour: all round
