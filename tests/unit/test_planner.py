@@ -635,3 +635,34 @@ def test_lone_direction_probes_keep_eighty_degrees_from_every_neighbour(second_d
     assert got == expected
     lone = gap_items({0: {}}, 0, 12, thesis, 1e-9)
     assert [(g.ref, g.m) for g in lone] == [(-1, m) for m in range(12)]  # no neighbour: all round
+
+
+def test_items_cut_off_from_every_base_come_back_in_their_queues_when_it_reconnects() -> None:
+    """Catches stranded items that come back in the wrong queue or order: a second chance that
+    was waiting when its driver was cut off goes back to the second chances (not the first
+    drives), a closed item does not come back, and at equal hops a fence side comes before a gap
+    probe whatever the order they were stranded in."""
+    from swarmphys.algorithms.items import GapItem
+    from swarmphys.algorithms.open_items import OpenItems
+
+    q = OpenItems()
+    gap, side, later, done = GapItem(7, 3, 2), EdgeItem(5, 7, 1), EdgeItem(7, 9, -1), EdgeItem(4, 7, 1)
+    cut: dict[int, int] = {}  # driver 7 reached from no base: everything strands
+    q.push(gap, cut, kind=1)
+    q.push(side, cut)
+    q.push(done, cut)
+    q.give_second_chance(later, cut)
+    q.strand(7, later)
+    assert q.has_stranded() and q.pop_open(cut, lambda i: True) is None
+    hop = {4: 9, 5: 9, 6: 2, 7: 2, 9: 9}
+    probe = GapItem(6, 4, 1)  # a gap probe queued while 7 was cut off, at the same hops
+    q.push(probe, hop, kind=1)
+    q.requeue_stranded(hop, closed={done})
+    assert not q.has_stranded()
+    popped = []
+    while (got := q.pop_open(hop, lambda i: True)) is not None:
+        popped.append(got[0][3])
+    assert popped[0] == side  # the fence side first, though the probe was queued before it
+    assert set(popped) == {side, gap, probe} and len(popped) == 3  # `done` is closed
+    assert q.pop_later() == later  # the second chance waits apart
+    assert q.pop_later() == later
