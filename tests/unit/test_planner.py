@@ -7,6 +7,8 @@ import math
 
 import networkx as nx
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from swarmphys.algorithms.coverage import CoveragePlanner, EdgeItem, GapItem, Outcome
 from swarmphys.algorithms.placement import (
@@ -666,3 +668,29 @@ def test_items_cut_off_from_every_base_come_back_in_their_queues_when_it_reconne
     assert set(popped) == {side, gap, probe} and len(popped) == 3  # `done` is closed
     assert q.pop_later() == later  # the second chance waits apart
     assert q.pop_later() == later
+
+
+@settings(max_examples=120, deadline=None)
+@given(
+    n=st.integers(3, 14),
+    rounds=st.lists(
+        st.tuples(st.floats(0.0, 0.6), st.integers(0, 10_000), st.booleans()), min_size=1, max_size=6
+    ),
+)
+def test_hop_labels_after_links_come_and_go_equal_a_fresh_bfs(n, rounds) -> None:
+    """Catches a local hop repair that misses a lost link which cut part of the network off (or
+    relabels only when every lost link did), or that spreads labels from the wrong slots: after
+    every round of views, in which links appear and vanish and whole slots may be cut off, the
+    labels equal a multi-source BFS from the two bases (networkx) and nothing unreachable keeps
+    a label."""
+    import networkx as nx
+
+    p = CoveragePlanner("swarmphys", seed=1)
+    slots = [p.new_slot(base=k < 2) for k in range(n)]
+    for density, seed, only_some in rounds:
+        g = nx.gnp_random_graph(n, density, seed=seed)
+        links = {s: {slots[v]: 0.1 * slots[v] for v in g[u]} for u, s in enumerate(slots)}
+        views = {s: v for s, v in links.items() if not only_some or s % 2 == 0 or s < 3}
+        p.observe(views)
+        truth = nx.multi_source_dijkstra_path_length(p.graph(), set(slots[:2]))
+        assert p.hop == {s: int(d) for s, d in truth.items()}
