@@ -78,3 +78,59 @@ def test_the_junction_gets_more_hexagonal_and_stays_covered(rules: str) -> None:
     assert on["junction_moves"] > 0
     assert on["junction_hexagonality_after"] >= on["junction_hexagonality_before"]
     assert on["robots"] == off["robots"]  # relaxing moves robots, it neither adds nor removes
+
+
+def _displaced(d: tuple[float, float]):
+    pos = _lattice(4.0)
+    centre = min(pos, key=lambda k: math.hypot(*pos[k]))
+    site = pos[centre]
+    pos[centre] = (site[0] + d[0], site[1] + d[1])
+    heads = {k: 0.7 * k for k in pos}
+    return pos, centre, site, heads
+
+
+def _moved_to(pos, centre, heads, move) -> tuple[float, float]:
+    unit = math.dist(pos[centre], pos[move.ref])
+    a = heads[centre] + move.bearing
+    step = move.length * unit
+    return (pos[centre][0] + step * math.cos(a), pos[centre][1] + step * math.sin(a))
+
+
+def test_a_robot_a_little_off_its_site_goes_half_way_back_exactly() -> None:
+    """Catches a spring gradient of the wrong sign or size: all six neighbours of a lattice site
+    are one link away from it, so the site is where the springs rest, and `step` 0.5 takes the
+    robot exactly half way there (worked out from the lattice, not from the module)."""
+    pos, centre, site, heads = _displaced((0.4, -0.2))
+    move = relax_move(bearings(pos, 5.0, heads), centre)
+    assert move is not None
+    new = _moved_to(pos, centre, heads, move)
+    half = ((pos[centre][0] + site[0]) / 2.0, (pos[centre][1] + site[1]) / 2.0)
+    assert math.dist(new, half) < 1e-3 * 4.0
+
+
+def test_a_move_is_at_most_a_quarter_of_the_typical_link() -> None:
+    """Catches a move cap that moved from a quarter of the median link among the neighbours (in
+    units of the distance to the reference neighbour), or that divides where it multiplies: a
+    full step back to the site would be 0.28 such links, so it is cut to 0.25, still toward the
+    site."""
+    pos, centre, site, heads = _displaced((1.0, -0.6))
+    move = relax_move(bearings(pos, 5.0, heads), centre, step=1.0)
+    assert move is not None
+    unit = math.dist(pos[centre], pos[move.ref])
+    ns = [k for k in pos if k != centre and math.dist(pos[k], pos[centre]) < 5.0]
+    links = [math.dist(pos[i], pos[j]) for i in ns for j in ns if i < j and math.dist(pos[i], pos[j]) < 5.0]
+    typical = float(np.median(links)) / unit
+    assert math.dist(pos[centre], site) / unit > 0.27 * typical  # the full step would be longer
+    assert move.length == pytest.approx(0.25 * typical, rel=1e-6)
+    to_site = math.atan2(site[1] - pos[centre][1], site[0] - pos[centre][0])
+    assert abs(math.remainder(heads[centre] + move.bearing - to_site, 2 * math.pi)) < math.radians(1.0)
+
+
+def test_the_spread_of_a_robot_with_one_neighbour_is_unknown() -> None:
+    """Catches `spread` claiming a shape from too few neighbours: with one neighbour a robot
+    is in no 2-simplex; with two that see each other, it knows a triangle."""
+    pos = {1: (0.0, 0.0), 2: (3.0, 0.0), 3: (1.5, 2.0)}
+    assert spread(bearings({1: pos[1], 2: pos[2]}, 5.0), 1) is None
+    s = spread(bearings(pos, 5.0), 1)
+    d = np.array([3.0, math.hypot(1.5, 2.0)])
+    assert s == pytest.approx(float(d.std() / d.mean()))
