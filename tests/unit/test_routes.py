@@ -134,3 +134,47 @@ def test_straight_at_it_the_thesis_car_hits_the_pillar() -> None:
     end, walls = _drive([(7.5, 3.0)], (2.5, 3.0), 0.0, guard=False, seconds=20.0)
     assert walls >= 1
     assert end[0] < 4.0  # held on the near side of the pillar
+
+
+def _blocked_by_wall(a, b) -> bool:
+    """A straight leg is clear unless it crosses the wall from (-1, 1) to (1.5, 1)."""
+    return not LineString([a, b]).intersects(LineString([(-1.0, 1.0), (1.5, 1.0)]))
+
+
+def test_a_route_is_pulled_tight_from_each_waypoint_to_the_farthest_clear_one() -> None:
+    """Catches a route that is not pulled tight (a waypoint kept though the leg past it is
+    clear), or that judges a later leg by the start's own rule: round the end of a wall from S
+    to G through a chain of short legs, the tight route is B, D, G (worked out by hand: S-D and
+    B-G cross the wall, S-B and B-D and D-G do not)."""
+    S, G = (0.0, 0.0), (0.0, 2.0)
+    A, B, C, D = (1.0, 0.2), (2.0, 0.5), (2.0, 1.5), (1.0, 1.8)
+    rm = Roadmap([A, B, C, D], _blocked_by_wall, max_leg=1.2)
+    assert rm.route(S, G) == [B, D, G]
+    # a start allowed one more leg (S-C, say a car that may back off a wall) uses it, and only
+    # from the start: from C the roadmap's own rule goes on to G
+    start_clear = lambda p, q: _blocked_by_wall(p, q) or (p == S and q == C)  # noqa: E731
+    assert rm.route(S, G, start_clear) == [C, G]
+    assert Roadmap.length(S, [B, D, G]) == pytest.approx(math.dist(S, B) + math.dist(B, D) + math.dist(D, G))
+    # no chain of legs within 1.2 of each other: no route
+    assert Roadmap([B, C], _blocked_by_wall, max_leg=1.2).route(S, G) is None
+
+
+def test_a_target_moves_round_its_circle_as_far_as_the_opposite_side() -> None:
+    """Catches a circle search that stops short of half a turn (the point straight across from
+    the start is the last one tried) or tries one side only: a target that fits only on the far
+    side of the event is found there; the nearest fitting point either way round comes first."""
+    from swarmphys.algorithms.targets import circle_search
+
+    centre, radius, start = (1.0, 1.0), 2.0, (3.0, 1.0)  # start at angle 0
+    opposite = circle_search(centre, radius, start, lambda p: p[0] < -0.99999)
+    assert opposite == pytest.approx((-1.0, 1.0), abs=1e-9)
+    # 10 degrees clockwise fits, and 12 counter-clockwise: the clockwise one is nearer in angle
+    cw, ccw = math.radians(-10.0), math.radians(12.0)
+
+    def fits(p) -> bool:
+        a = math.atan2(p[1] - centre[1], p[0] - centre[0])
+        return abs(a - cw) < 1e-6 or abs(a - ccw) < 1e-6
+
+    got = circle_search(centre, radius, start, fits)
+    assert got == pytest.approx((centre[0] + radius * math.cos(cw), centre[1] + radius * math.sin(cw)))
+    assert circle_search(centre, radius, start, lambda p: False) is None
