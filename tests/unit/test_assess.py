@@ -281,3 +281,25 @@ def test_hexagonality_and_voronoi_png(tmp_path) -> None:
     with Image.open(out) as im:
         colours = {c for _, c in im.convert("RGB").getcolors(1 << 20)}
     assert CELL_COLORS["hexagon"] in colours and CELL_COLORS["boundary"] in colours
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    radii=st.lists(st.floats(0.5, 3.0), min_size=3, max_size=12),
+    cx=st.floats(-5, 5),
+    cy=st.floats(-5, 5),
+)
+def test_shoelace_is_the_signed_area_of_any_star_shaped_ring(radii, cx, cy) -> None:
+    """Catches a shoelace formula with the wrong neighbour (a ring rolled by two, which a
+    triangle hides) or the wrong sign: a ring of 3-12 vertices round (cx, cy), one per equal
+    angle at the given radii, against shapely's area; clockwise the area is negative."""
+    from shapely.geometry import Polygon
+
+    from swarmphys.analysis.cells import shoelace
+
+    n = len(radii)
+    a = 2 * np.pi * np.arange(n) / n
+    ring = np.column_stack([cx + np.array(radii) * np.cos(a), cy + np.array(radii) * np.sin(a)])
+    area = Polygon(ring).area
+    assert shoelace(ring) == pytest.approx(area, rel=1e-9, abs=1e-9)
+    assert shoelace(ring[::-1]) == pytest.approx(-area, rel=1e-9, abs=1e-9)
