@@ -303,3 +303,26 @@ def test_shoelace_is_the_signed_area_of_any_star_shaped_ring(radii, cx, cy) -> N
     area = Polygon(ring).area
     assert shoelace(ring) == pytest.approx(area, rel=1e-9, abs=1e-9)
     assert shoelace(ring[::-1]) == pytest.approx(-area, rel=1e-9, abs=1e-9)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    pts=st.lists(st.tuples(st.floats(-3.0, 14.0), st.floats(-3.0, 11.0)), min_size=3, max_size=8),
+)
+def test_rasterise_marks_exactly_the_cell_centres_inside_the_polygon(pts) -> None:
+    """Catches a scanline fill that drops the first or last row or column, or loses cells of a
+    polygon reaching past the grid: every cell (r, c) of a 12 x 9 grid against shapely's
+    point-in-polygon test at (r, c), for the convex hull of random points (partly off the grid)."""
+    from shapely.geometry import MultiPoint
+
+    from swarmphys.analysis.cells import rasterise
+
+    hull = MultiPoint([(x + 0.013, y + 0.029) for x, y in pts]).convex_hull  # no vertex on a centre
+    if hull.geom_type != "Polygon" or hull.area < 1e-3:
+        return
+    got = rasterise(hull, (12, 9))
+    rr, cc = np.mgrid[0:12, 0:9]
+    import shapely
+
+    truth = shapely.contains_xy(hull, rr.ravel().astype(float), cc.ravel().astype(float)).reshape(12, 9)
+    assert (got == truth).all()
