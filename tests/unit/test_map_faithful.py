@@ -204,3 +204,36 @@ def test_the_command_line_despeckles_on_request_and_says_so(tmp_path: Path, caps
     assert "--despeckle 4" in out.read_text()  # the file's header says how it was made
     assert main(["import-map", str(y), "--despeckle", "lots", "--out", str(out)]) == 2
     assert "--despeckle" in capsys.readouterr().err
+
+
+def test_a_map_without_negate_reads_as_negate_0_and_negate_1_inverts(tmp_path: Path) -> None:
+    """Catches a default of `negate` other than map_server's 0: a YAML without the key must read
+    as white free and black occupied."""
+    grey = np.full((10, 12), 254, dtype=np.uint8)
+    grey[:, :3] = 0
+    path = write_grid(tmp_path, "m", grey, 0.1)
+    with_key = read_grid(path).blocked
+    path.write_text(path.read_text().replace("negate: 0\n", ""))
+    assert (read_grid(path).blocked == with_key).all()
+    assert with_key[:, :3].all() and not with_key[:, 3:].any()
+    path.write_text(path.read_text() + "negate: 1\n")
+    assert (read_grid(path).blocked == ~with_key).all()
+
+
+@pytest.mark.parametrize("at", [(1.55, 1.25), (0.25, 2.85), (2.95, 0.15)])
+def test_on_an_open_grid_a_robot_sees_exactly_the_target_cells_within_r_v(tmp_path: Path, at) -> None:
+    """Catches a visibility window cut short on one side, or cells marked seen that are not
+    targets: on a grid with no wall every target cell whose centre is within r_v of the robot is
+    seen, and nothing else (brute force over every cell), wherever the robot stands."""
+    from swarmphys.analysis.grid import grid_coverage
+
+    grid = Grid(np.zeros((31, 32), dtype=bool), 0.1, (0.0, 0.0, 0.0))
+    targets = np.ones((31, 32), dtype=bool)
+    targets[::3, ::2] = False  # some cells are no target (a robot centre could not stand there)
+    seen = grid_coverage(grid, targets, [at], 1.2)
+    centres = grid.to_map(np.argwhere(np.ones((31, 32), dtype=bool))).reshape(31, 32, 2)
+    within = np.hypot(centres[..., 0] - at[0], centres[..., 1] - at[1]) <= 1.2 - 1e-9
+    near_edge = np.abs(np.hypot(centres[..., 0] - at[0], centres[..., 1] - at[1]) - 1.2) < 1e-6
+    assert not (seen & ~targets).any()
+    assert ((seen == (within & targets)) | near_edge).all()
+    assert seen.sum() > 100
