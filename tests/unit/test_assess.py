@@ -326,3 +326,9 @@ def test_rasterise_marks_exactly_the_cell_centres_inside_the_polygon(pts) -> Non
 
     truth = shapely.contains_xy(hull, rr.ravel().astype(float), cc.ravel().astype(float)).reshape(12, 9)
     assert (got == truth).all()
+
+
+def test_the_betti_numbers_of_no_robot_at_all_are_zero() -> None:
+    """Catches an empty network reported as one component: no vertex, no component, no hole."""
+    assert betti_numbers([], []) == (0, 0)
+    assert betti_numbers([7], [(7, 7)]) == (1, 0)  # a self-link is no edge
