@@ -348,3 +348,21 @@ def test_coverage_tracker_matches_coverage_report(pts, cell) -> None:
     assert len(t.samples) == rep.n_samples
     assert {tuple(q) for q in t.samples[~t.seen]} == {tuple(q) for q in rep.uncovered}
     assert t.fraction == pytest.approx(rep.fraction, abs=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(w=st.floats(0.5, 400.0), h=st.floats(0.5, 400.0), max_points=st.integers(50, 2000))
+def test_the_coverage_grid_never_holds_more_samples_than_asked(w: float, h: float, max_points: int) -> None:
+    """Catches a grid whose cell stops growing too early (the count of cells computed wrongly, so
+    a big floor is sampled more finely than `max_points` allows, and coverage takes minutes): a
+    w x h rectangle asked for a 0.05 grid holds at most max_points samples, and no fewer than a
+    third of them once the cap binds (the cell grows a tenth of a percent at a time)."""
+    from shapely.geometry import box
+
+    from swarmphys.analysis.metrics import sample_grid
+
+    pts, cell = sample_grid(box(0.0, 0.0, w, h), 0.05, max_points)
+    assert len(pts) <= max_points
+    assert cell >= 0.05
+    if (w / 0.05) * (h / 0.05) > max_points and min(w, h) > 2 * cell:
+        assert len(pts) >= max_points / 3
