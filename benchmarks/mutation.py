@@ -23,6 +23,7 @@ import argparse
 import collections
 import os
 import queue
+import re
 import shutil
 import subprocess
 import sys
@@ -197,6 +198,18 @@ def _judge(m: Mutant, tree: Path, lines: dict[int, set[str]], slow_budget: float
     return Verdict(m, status, time.perf_counter() - t0, by)
 
 
+def _log_verdicts(log: Path) -> dict[tuple[str, int], str]:
+    """(mutant key, its occurrence) -> status, from an earlier run's progress lines."""
+    out: dict[tuple[str, int], str] = {}
+    count: collections.Counter[str] = collections.Counter()
+    for line in log.read_text().splitlines():
+        m = re.match(r"\[\d+/\d+ \d+ s\] (\w+): (.+)$", line)
+        if m:
+            count[m.group(2)] += 1
+            out[(m.group(2), count[m.group(2)])] = m.group(1)
+    return out
+
+
 def _score(c: collections.Counter[str]) -> float:
     """Killed (a failure or a timeout) of the mutants judged, equivalent ones left out."""
     judged = c["killed"] + c["timeout"] + c["survived"] + c["unreached"]
@@ -221,29 +234,40 @@ def main() -> int:
     ap.add_argument("--with-runs", action="store_true", help="map the whole runs too (about an hour)")
     ap.add_argument("--coverage-data", type=Path, help="a combined coverage file to reuse as the test map")
     ap.add_argument("--survivors", type=Path, help="write the surviving mutants here, one per line")
+    ap.add_argument("--from-log", type=Path, help="take the verdicts of an earlier run's progress log")
+    ap.add_argument("--recheck", action="store_true", help="with --from-log: judge its survivors again")
     a = ap.parse_args()
     equivalent = _equivalent()
+    earlier = _log_verdicts(a.from_log) if a.from_log else None
     with tempfile.TemporaryDirectory(prefix="mutation-") as tmp:
-        trees = [Path(tmp) / f"w{k}" for k in range(max(1, a.jobs))]
-        for t in trees:
-            _copy_tree(t, a.tests_from)
-        data = a.coverage_data or _coverage_map(trees[0], max(1, a.jobs), a.with_runs)
-        line_map = _line_tests(data)
         modules = sorted(
-            str(p.relative_to(trees[0]))
-            for p in (trees[0] / "swarmphys").rglob("*.py")
-            if not str(p.relative_to(trees[0])).startswith(EXCLUDED)
+            str(p.relative_to(ROOT))
+            for p in (ROOT / "swarmphys").rglob("*.py")
+            if not str(p.relative_to(ROOT)).startswith(EXCLUDED)
         )
         if a.only:
             modules = [m for m in modules if any(m.startswith(o) for o in a.only)]
         todo: list[Mutant] = []
         for mod in modules:
-            todo += sample(mutants(mod, (trees[0] / mod).read_bytes()), a.per_module, a.seed)
-        print(f"{len(todo)} mutants of {len(modules)} modules, {a.jobs} at once", file=sys.stderr)
-        work: queue.Queue[Mutant] = queue.Queue()
-        for m in todo:
-            work.put(m)
+            todo += sample(mutants(mod, (ROOT / mod).read_bytes()), a.per_module, a.seed)
         verdicts: list[Verdict] = []
+        work: queue.Queue[Mutant] = queue.Queue()
+        seen_keys: collections.Counter[str] = collections.Counter()
+        for m in todo:
+            seen_keys[m.key] += 1
+            before = (earlier or {}).get((m.key, seen_keys[m.key]))
+            if m.key in equivalent:
+                verdicts.append(Verdict(m, "equivalent", 0.0))
+            elif before is not None and (before in ("killed", "timeout") or not a.recheck):
+                verdicts.append(Verdict(m, before, 0.0))
+            else:
+                work.put(m)
+        print(f"{len(todo)} mutants of {len(modules)} modules, {work.qsize()} to judge", file=sys.stderr)
+        trees = [Path(tmp) / f"w{k}" for k in range(max(1, a.jobs))] if work.qsize() else []
+        for t in trees:
+            _copy_tree(t, a.tests_from)
+        data = (a.coverage_data or _coverage_map(trees[0], max(1, a.jobs), a.with_runs)) if trees else None
+        line_map = _line_tests(data) if data else {}
         lock = threading.Lock()
         t0 = time.perf_counter()
 

@@ -71,7 +71,7 @@ def test_inside_simplex_is_the_angle_sum_test(pts, heads) -> None:
         assert biggest >= math.pi - INSIDE_MARGIN - 1e-9  # only points (almost) on an edge are refused
 
 
-@pytest.mark.parametrize(("off_deg", "inside"), [(0.8, False), (1.2, True), (5.0, True)])
+@pytest.mark.parametrize(("off_deg", "inside"), [(0.8, False), (1.2, True), (1.8, True), (5.0, True)])
 def test_a_robot_near_an_edge_is_inside_only_a_degree_short_of_pi(off_deg, inside) -> None:
     """Catches a margin that moved (0 or 2 degrees instead of 1) or whose sign turned: q sits
     just inside the edge a-b of a big triangle, so that it sees a and b pi - (off) apart; the
@@ -82,6 +82,9 @@ def test_a_robot_near_an_edge_is_inside_only_a_degree_short_of_pi(off_deg, insid
     pos = {0: (0.0, h), 1: a, 2: b, 3: c}
     bs = bearings(pos, 100.0, {0: 0.4, 1: -1.0, 2: 2.2, 3: 0.1})
     assert inside_simplex(bs, 0, 1, 2, 3) is inside
+    # a noise tolerance widens the margin: 1 degree plus tol short of pi
+    tol = math.radians(0.5)
+    assert inside_simplex(bs, 0, 1, 2, 3, tol) is (off_deg > 1.5)
 
 
 @pytest.mark.parametrize(("off_deg", "degenerate"), [(2.5, True), (3.5, False), (0.0, True)])
