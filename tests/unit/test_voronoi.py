@@ -120,3 +120,14 @@ def test_cells_partition_the_room(points) -> None:
     assert sum(c.polygon.area for c in cells) == pytest.approx(40.0, rel=1e-6)
     for c in cells:  # each robot lies in its own cell
         assert c.polygon.buffer(1e-9).contains(Point(pts[c.index]))
+
+
+def test_one_robot_owns_the_whole_floor_and_no_interior_cell() -> None:
+    """Catches a lone robot's cell counted as interior (a hexagonality of 0 instead of none):
+    its cell is the floor itself, which every wall cuts."""
+    scn = _room(6, 4)
+    cells = voronoi_cells(scn, np.array([[2.0, 1.0]]))
+    assert len(cells) == 1 and not cells[0].interior
+    assert cells[0].polygon.area == pytest.approx(24.0)
+    assert hexagonality(cells) is None
+    assert voronoi_cells(scn, np.zeros((0, 2))) == []
