@@ -131,3 +131,18 @@ def test_one_robot_owns_the_whole_floor_and_no_interior_cell() -> None:
     assert cells[0].polygon.area == pytest.approx(24.0)
     assert hexagonality(cells) is None
     assert voronoi_cells(scn, np.zeros((0, 2))) == []
+
+
+def test_cells_partition_a_room_far_from_the_origin() -> None:
+    """Catches far points that do not surround the floor (placed round the wrong centre): a
+    room a kilometre from the origin is still tiled by its robots' cells."""
+    scn = Scenario(
+        name="far", boundary=((1000.0, 2000.0), (1008.0, 2000.0), (1008.0, 2005.0), (1000.0, 2005.0)),
+        base_stations=((1004.0, 2002.5),), robot=RobotSpec(0.1, 1.0),
+    )  # fmt: skip
+    rng = np.random.default_rng(3)
+    pts = np.column_stack([rng.uniform(1000.2, 1007.8, 30), rng.uniform(2000.2, 2004.8, 30)])
+    cells = voronoi_cells(scn, pts)
+    assert sum(c.polygon.area for c in cells) == pytest.approx(40.0, rel=1e-6)
+    for c in cells:
+        assert c.polygon.buffer(1e-6).contains(Point(pts[c.index]))

@@ -275,3 +275,20 @@ def test_pressed_against_a_parked_robot_names_it():
     p = w.pressed(1)
     assert (p.kind, p.other, p.sensor) == ("robot", 5, 4)  # south is 180 deg from heading 90 deg
     assert w.velocity(1) == pytest.approx((0.0, 0.0), abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("radius", "min_travel", "fast", "speed"),
+    [
+        (0.1, 0.0, False, 0.08 * 30),  # 0.8 R a step at 30 steps a second
+        (0.1, 0.05, False, 0.08 * 30),  # a floor of 0.05 m a step is below 0.8 R: no effect
+        (0.01, 0.05, True, 0.05 * 30),  # a tiny robot keeps 0.05 m a step: faster than 0.8 R
+    ],
+)
+def test_a_robot_s_top_speed_is_0_8_radii_a_step_or_its_travel_floor(radius, min_travel, fast, speed):
+    """Catches the per-step travel limit or its floor computed wrongly, and `fast` (a step may
+    carry the body farther than 0.8 R, so movers must be kept from crossing) turned: worked out
+    by hand for a step of 1/30 s."""
+    disc = DiscRobot(radius, min_travel=min_travel)
+    assert disc.fast is fast
+    assert disc.max_speed(1.0 / 30.0) == pytest.approx(speed)
