@@ -125,3 +125,17 @@ def test_circling_a_target_inside_its_turning_circle_it_backs_off() -> None:
         steps += 1
     assert f.stroke == -1
     assert steps * DT == pytest.approx(lap_and_a_half, abs=2 * DT)
+
+
+def test_a_car_that_cannot_reverse_never_strokes_backward() -> None:
+    """Catches a backward stroke of speed zero offered to a car with no reverse gear (it would
+    'stroke' standing still for ever): boxed in by a wall ahead, it stands and steers."""
+    from dataclasses import replace
+
+    d = DispatchParams()
+    model = replace(car_model(R, d), max_reverse=0.0)
+    f = CarFollower(model, "heuristic", law_params(model, d), [(1.0, 0.6)], switch=3 * R, dt=DT)
+    for _ in range(5):
+        v, omega = f.command(Odometry(0.0, 0.0, 0.0), 0.0, _wall_ahead(0.01))
+        assert v == 0.0 and omega > 0.0
+    assert f.stroke != -1

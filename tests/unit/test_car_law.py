@@ -119,3 +119,34 @@ def test_heuristic_law_backs_onto_a_target_straight_behind() -> None:
     d = drive_to(MODEL, "heuristic", PARAMS, CarState(0.0, 0.0, 0.0), (-2.0, 0.0), time_limit=20.0)
     assert d.reached and d.reversed
     assert max(abs(p[1]) for p in d.path) < 0.05  # straight back along the line, no loop
+
+
+@pytest.mark.parametrize("heading", [0.7, 2.0, -2.6])
+def test_backing_and_going_forward_are_told_apart_whatever_the_heading(heading: float) -> None:
+    """Catches a signed speed computed with the wrong sign or scale for headings off the x axis
+    (the car's speed is its motion along its own heading, per second): the heuristic law backs
+    straight onto a target 2 m behind the car and drives forward to one 2 m ahead, and the
+    kinematic drive says which it did, for cars facing any way."""
+    c, s = math.cos(heading), math.sin(heading)
+    behind = drive_to(
+        MODEL, "heuristic", PARAMS, CarState(1.0, 1.0, heading), (1.0 - 2 * c, 1.0 - 2 * s), time_limit=20.0
+    )
+    assert behind.reached and behind.reversed
+    ahead = drive_to(
+        MODEL, "heuristic", PARAMS, CarState(1.0, 1.0, heading), (1.0 + 2 * c, 1.0 + 2 * s), time_limit=20.0
+    )
+    assert ahead.reached and not ahead.reversed
+    # a straight leg at full speed, then slowing: it gets there no sooner than at top speed
+    assert ahead.time >= (2.0 - MODEL.wheelbase) / MODEL.max_speed - 1e-9
+
+
+def test_a_car_at_rest_has_no_hysteresis_either_way() -> None:
+    """Catches the hysteresis band applied to a car standing still (a speed of exactly 0 taken
+    for going forward): at rest the critical angle is theta_s itself, 3 pi / 4 for a car that
+    backs at half its forward speed (eta = 1/2)."""
+    ts = 0.75 * math.pi
+    band = math.radians(10.0)
+    assert reverse_sign(ts + 0.5 * band, 1.0, 0.5, moving=0.0, hysteresis=band) == -1
+    assert reverse_sign(ts - 0.5 * band, 1.0, 0.5, moving=0.0, hysteresis=band) == 1
+    assert reverse_sign(ts + 0.5 * band, 1.0, 0.5, moving=0.3, hysteresis=band) == 1  # keeps going
+    assert reverse_sign(ts - 0.5 * band, 1.0, 0.5, moving=-0.3, hysteresis=band) == -1  # keeps backing
