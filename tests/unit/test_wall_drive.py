@@ -247,3 +247,16 @@ def test_a_screened_item_closes_without_a_second_chance(screen: bool) -> None:
     else:
         assert sorted(later, key=repr) == sorted((e.item for e in items), key=repr) and p.screened == 0
     assert p.open_items() == 0 and {e.item for e in items} <= p.closed
+
+
+def test_drive_round_gets_round_a_pillar_or_comes_back_where_it_started() -> None:
+    """Catches `drive_round` reporting success for a drive that did not arrive, or sending an
+    arrived robot back: round a pillar to a goal behind it, it is there and says so; to a goal
+    inside a closed box, it says it failed and stands where it started."""
+    w, ctl = _world(_ring(PILLAR), (0.0, 0.0))
+    assert ctl.drive_round(1, (4.5, 0.0)) is True
+    assert math.dist(w.position(1), (4.5, 0.0)) <= 0.05 * R
+    box = [(2.0, -1.0), (4.0, -1.0), (4.0, 1.0), (2.0, 1.0)]
+    w, ctl = _world(_ring(box), (0.0, 0.0))
+    assert ctl.drive_round(1, (3.0, 0.0)) is False
+    assert math.dist(w.position(1), (0.0, 0.0)) <= R
