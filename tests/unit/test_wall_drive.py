@@ -260,3 +260,23 @@ def test_drive_round_gets_round_a_pillar_or_comes_back_where_it_started() -> Non
     w, ctl = _world(_ring(box), (0.0, 0.0))
     assert ctl.drive_round(1, (3.0, 0.0)) is False
     assert math.dist(w.position(1), (0.0, 0.0)) <= R
+
+
+def test_a_route_home_that_cannot_get_there_says_so() -> None:
+    """Catches a route reported as driven when the robot stalled on the way: a route through a
+    wall's far side ends against the wall, not arrived."""
+    wall = ((1.0, -5.0), (1.0, 5.0))
+    w, ctl = _world([wall], (0.0, 0.0))
+    assert ctl.drive_route(1, [(2.0, 0.0)], 0.1) is False
+    assert w.position(1)[0] < 1.0
+    assert ctl.drive_route(1, [(0.5, 0.0), (2.0, 0.0)], 0.1) is False
+    w, ctl = _world([], (0.0, 0.0))
+    assert ctl.drive_route(1, [(0.5, 0.3), (1.0, 0.0)], 0.1) is True
+    assert math.dist(w.position(1), (1.0, 0.0)) <= 0.02 * R + 1e-9
+
+
+def test_a_robot_leaves_its_base_station_s_collision_group_only_clear_of_it() -> None:
+    """Catches a release reported for a robot still inside its base station's reach."""
+    _, ctl = _world([], (0.0, 0.0))
+    assert ctl.release(1, (0.1 * R, 0.0), (0.0, 0.0)) is False
+    assert ctl.release(1, (3.0 * R, 0.0), (0.0, 0.0)) is True
