@@ -136,12 +136,23 @@ def _line_tests(data_file: Path) -> dict[str, dict[int, set[str]]]:
     return out
 
 
-def _tests_for(m: Mutant, lines: dict[int, set[str]]) -> set[str]:
+def _tests_for(m: Mutant, line_map: dict[str, dict[int, set[str]]]) -> set[str]:
+    """The tests that run the mutant's lines; for a line run only at import (a constant, a
+    default), the module's tests; for a module no test runs a line of (definitions only), the
+    tests of the modules that import it."""
+    lines = line_map.get(m.path, {})
     ids: set[str] = set()
     for k in range(m.line, m.end_line + 1):
         ids |= lines.get(k, set())
-    if not ids and m.line in lines:  # run at import only (a module constant): the module's tests
-        ids = set().union(*lines.values())
+    if ids or m.line not in lines:  # tests that run it, or none at all (the line never runs)
+        return ids
+    ids = set().union(*lines.values())
+    if not ids:
+        dotted = m.path[:-3].replace("/", ".")
+        for other, other_lines in line_map.items():
+            src = ROOT / other
+            if other != m.path and src.exists() and f"{dotted} import" in src.read_text(encoding="utf-8"):
+                ids |= set().union(*other_lines.values()) if other_lines else set()
     return ids
 
 
@@ -175,9 +186,9 @@ def _run(tree: Path, ids: list[str], timeout: float) -> tuple[str, str]:
     return "killed", failed
 
 
-def _judge(m: Mutant, tree: Path, lines: dict[int, set[str]], slow_budget: float) -> Verdict:
+def _judge(m: Mutant, tree: Path, line_map: dict[str, dict[int, set[str]]], slow_budget: float) -> Verdict:
     t0 = time.perf_counter()
-    ids = sorted(_tests_for(m, lines))
+    ids = sorted(_tests_for(m, line_map))
     if not ids:
         return Verdict(m, "unreached", 0.0)
     src = tree / m.path
@@ -280,7 +291,7 @@ def main() -> int:
                 if m.key in equivalent:
                     v = Verdict(m, "equivalent", 0.0)
                 else:
-                    v = _judge(m, tree, line_map.get(m.path, {}), a.slow_budget)
+                    v = _judge(m, tree, line_map, a.slow_budget)
                 with lock:
                     verdicts.append(v)
                     n = len(verdicts)
