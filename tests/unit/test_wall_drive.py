@@ -280,3 +280,13 @@ def test_a_robot_leaves_its_base_station_s_collision_group_only_clear_of_it() ->
     _, ctl = _world([], (0.0, 0.0))
     assert ctl.release(1, (0.1 * R, 0.0), (0.0, 0.0)) is False
     assert ctl.release(1, (3.0 * R, 0.0), (0.0, 0.0)) is True
+
+
+@pytest.mark.parametrize(("off", "moves"), [(0.015, False), (0.025, True)])
+def test_a_robot_within_a_fiftieth_of_a_radius_of_its_goal_has_arrived(off: float, moves: bool) -> None:
+    """Catches an arrival tolerance other than 0.02 R (the motion rules' arrival): a
+    robot 0.015 R from its goal has arrived and does not move; one 0.025 R away drives there."""
+    _, ctl = _world([], (0.0, 0.0))
+    res = ctl.test_drive(1, (off * R, 0.0), [])
+    assert res.status == "arrived"
+    assert (res.travelled > 0.0) is moves
