@@ -290,3 +290,18 @@ def test_a_robot_within_a_fiftieth_of_a_radius_of_its_goal_has_arrived(off: floa
     res = ctl.test_drive(1, (off * R, 0.0), [])
     assert res.status == "arrived"
     assert (res.travelled > 0.0) is moves
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_a_robot_held_by_a_resting_robot_goes_round_it_on_its_target_s_side(side: float) -> None:
+    """Catches steering round a resting body along something other than its tangent, or toward
+    the wrong side: a robot driving home meets a parked robot head on; its target lies a little
+    to the left (side +1) or right, so it slides round that side and gets there."""
+    w, ctl = _world([], (0.0, 0.0))
+    w.add_robot(2, *DiscRobot(R).build((0.4, 0.0), 0.0))
+    pts = _track(ctl)
+    target = (1.0, side * 0.05)
+    assert ctl.drive_route(1, [target], 0.1) is True
+    assert math.dist(w.position(1), target) <= 0.05 * R
+    assert max(side * p[1] for p in pts) > 1.5 * R  # round the parked robot on that side
+    assert math.dist(w.position(2), (0.4, 0.0)) < 1e-9  # the parked robot did not move
