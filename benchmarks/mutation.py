@@ -129,10 +129,9 @@ def _line_tests(data_file: Path) -> dict[str, dict[int, set[str]]]:
     out: dict[str, dict[int, set[str]]] = {}
     for f in data.measured_files():
         rel = f[f.rindex("swarmphys/") :] if "swarmphys/" in f else f
-        out[rel] = {
-            line: {c for c in ctxs if c.startswith("tests/")}
-            for line, ctxs in data.contexts_by_lineno(f).items()
-        }
+        lines = out.setdefault(rel, {})  # maps of several trees (combined files) merge
+        for line, ctxs in data.contexts_by_lineno(f).items():
+            lines.setdefault(line, set()).update(c for c in ctxs if c.startswith("tests/"))
     return out
 
 
