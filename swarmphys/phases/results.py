@@ -117,14 +117,6 @@ class CoverageResult:
         """Why the run missed its goal ("" when `ok`)."""
         return goal_verdict(self.metrics, self.dispatch, self.min_coverage)[1]
 
-    @property
-    def events_handled(self) -> bool:
-        """Every event was dispatched and every car reached its target (True without events)."""
-        if self.stopped:
-            return False
-        events = (self.dispatch or {}).get("events", [])
-        return all(e["status"] == "dispatched" and all(e["reached"].values()) for e in events)
-
     def positions(self) -> np.ndarray:
         return np.array([(r.x, r.y) for r in self.robots if r.alive], dtype=float).reshape(-1, 2)
 
