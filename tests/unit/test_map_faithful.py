@@ -237,3 +237,21 @@ def test_on_an_open_grid_a_robot_sees_exactly_the_target_cells_within_r_v(tmp_pa
     assert not (seen & ~targets).any()
     assert ((seen == (within & targets)) | near_edge).all()
     assert seen.sum() > 100
+
+
+def test_a_plain_room_imports_as_its_four_walls_and_one_post_as_its_own_ring(tmp_path: Path) -> None:
+    """Catches the report's vertex count off by a ring's closing point, and scenario keys passed
+    to load_map lost or kept when None: a 4 m x 3 m room with one square post; the report
+    counts the vertices the scenario holds, each ring's first point once."""
+    from swarmphys import load_map
+
+    grey = np.full((80, 100), 0, dtype=np.uint8)  # 0.05 m cells: 5 m x 4 m with walls
+    grey[10:70, 10:90] = 254
+    grey[30:40, 40:50] = 0  # a 0.5 m post
+    y = write_grid(tmp_path, "room", grey, 0.05)
+    made = import_map(y, radius=0.1, visibility=1.5)
+    scn = made.scenario
+    assert made.report.vertices == len(scn.boundary) + sum(len(o) for o in scn.obstacles)
+    assert len(scn.obstacles) == 1 and len(scn.boundary) >= 4 and len(scn.obstacles[0]) >= 4
+    loaded = load_map(y, radius=0.1, visibility=1.5, seed=7, max_robots=None)
+    assert loaded.coverage.seed == 7 and loaded.coverage.max_robots is None
