@@ -22,6 +22,15 @@ from shapely.ops import unary_union
 
 from swarmphys.scenario.spec import CoverageParams, Point, RobotSpec, Scenario, validate
 
+# A 10 x 8 room with one base station, as a scenario file: the sweeps' tests run it many times.
+TINY_TOML = """name = "tiny"
+boundary = [[0, 0], [10, 0], [10, 8], [0, 8]]
+base_stations = [[5.0, 4.0]]
+[robot]
+radius = 0.1
+visibility = 3.0
+"""
+
 __all__ = [
     "corridor",
     "furnished",

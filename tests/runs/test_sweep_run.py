@@ -20,18 +20,11 @@ from PIL import Image
 import swarmphys
 from swarmphys.cli.app import main
 from swarmphys.sweeps.table import read_results
+from tests.floors.builders import TINY_TOML
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 VENV_BIN = Path(sys.executable).parent
 ROOT = Path(__file__).resolve().parents[2]
-
-TINY = """name = "tiny"
-boundary = [[0, 0], [10, 0], [10, 8], [0, 8]]
-base_stations = [[5.0, 4.0]]
-[robot]
-radius = 0.1
-visibility = 3.0
-"""
 
 
 @pytest.fixture(autouse=True)
@@ -50,7 +43,7 @@ def _dask_leaves_no_trace():
 @pytest.fixture
 def tiny(tmp_path: Path) -> Path:
     path = tmp_path / "tiny.toml"
-    path.write_text(TINY)
+    path.write_text(TINY_TOML)
     return path
 
 

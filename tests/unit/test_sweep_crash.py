@@ -20,14 +20,8 @@ import pytest
 
 import swarmphys.sweeps.runner as runner
 from swarmphys.sweeps.table import ResultsTable, finished_runs, read_results
+from tests.floors.builders import TINY_TOML
 
-SCENARIO = """name = "tiny"
-boundary = [[0, 0], [10, 0], [10, 8], [0, 8]]
-base_stations = [[5.0, 4.0]]
-[robot]
-radius = 0.1
-visibility = 3.0
-"""
 CELLS = {"r0.05_v0.7_s1", "r0.05_v0.7_s2", "r0.06_v0.7_s1", "r0.06_v0.7_s2"}
 
 
@@ -95,7 +89,7 @@ def test_kill_9_between_any_two_writes_then_resume_runs_every_cell_once(
     the rows already there. The sweep of four cells commits 10 times: the manifest, the header,
     then a state file and a row per cell."""
     scenario = tmp_path / "tiny.toml"
-    scenario.write_text(SCENARIO)
+    scenario.write_text(TINY_TOML)
     commits = 2 + 2 * len(CELLS)
     for k in range(1, commits + 1):
         out = tmp_path / f"kill-{k}"
