@@ -208,6 +208,20 @@ def _judge(m: Mutant, tree: Path, line_map: dict[str, dict[int, set[str]]], slow
     return Verdict(m, status, time.perf_counter() - t0, by)
 
 
+def _diff(m: Mutant) -> str:
+    """The mutant as the lines it changes, before and after."""
+    source = (ROOT / m.path).read_bytes()
+    lo = source.rfind(b"\n", 0, m.start) + 1
+    hi = source.find(b"\n", m.end)
+    old = source[lo:hi].decode()
+    new = m.apply(source)[lo : hi + len(m.text.encode()) - (m.end - m.start)].decode()
+    return (
+        f"{m.key}\n"
+        + "".join(f"- {ln}\n" for ln in old.splitlines())
+        + "".join(f"+ {ln}\n" for ln in new.splitlines())
+    )
+
+
 def _log_verdicts(log: Path) -> dict[tuple[str, int], str]:
     """(mutant key, its occurrence) -> status, from an earlier run's progress lines."""
     out: dict[tuple[str, int], str] = {}
@@ -246,6 +260,9 @@ def main() -> int:
     ap.add_argument("--survivors", type=Path, help="write the surviving mutants here, one per line")
     ap.add_argument("--from-log", type=Path, help="take the verdicts of an earlier run's progress log")
     ap.add_argument("--recheck", action="store_true", help="with --from-log: judge its survivors again")
+    ap.add_argument("--key", action="append", default=[], help="only the mutant with this key (repeatable)")
+    ap.add_argument("--tests", action="append", default=[], help="run these, not the map's tests")
+    ap.add_argument("--show", action="store_true", help="print the chosen mutants as diffs and stop")
     a = ap.parse_args()
     equivalent = _equivalent()
     earlier = _log_verdicts(a.from_log) if a.from_log else None
@@ -260,6 +277,16 @@ def main() -> int:
         todo: list[Mutant] = []
         for mod in modules:
             todo += sample(mutants(mod, (ROOT / mod).read_bytes()), a.per_module, a.seed)
+        if a.key:
+            todo = [m for m in todo if m.key in a.key]
+            missing = sorted(set(a.key) - {m.key for m in todo})
+            if missing:
+                print("not in the sample: " + "; ".join(missing), file=sys.stderr)
+                return 2
+        if a.show:
+            for m in todo:
+                print(_diff(m))
+            return 0
         verdicts: list[Verdict] = []
         work: queue.Queue[Mutant] = queue.Queue()
         seen_keys: collections.Counter[str] = collections.Counter()
@@ -270,14 +297,21 @@ def main() -> int:
                 verdicts.append(Verdict(m, "equivalent", 0.0))
             elif before is not None and (before in ("killed", "timeout") or not a.recheck):
                 verdicts.append(Verdict(m, before, 0.0))
+            elif earlier is not None and before is None and not a.recheck:
+                verdicts.append(Verdict(m, "not in log", 0.0))
             else:
                 work.put(m)
         print(f"{len(todo)} mutants of {len(modules)} modules, {work.qsize()} to judge", file=sys.stderr)
         trees = [Path(tmp) / f"w{k}" for k in range(max(1, a.jobs))] if work.qsize() else []
         for t in trees:
             _copy_tree(t, a.tests_from)
-        data = (a.coverage_data or _coverage_map(trees[0], max(1, a.jobs), a.with_runs)) if trees else None
-        line_map = _line_tests(data) if data else {}
+        line_map: dict[str, dict[int, set[str]]] = collections.defaultdict(dict)
+        if a.tests:  # every chosen mutant's lines run exactly the tests named
+            for m in todo:
+                line_map[m.path].update({ln: set(a.tests) for ln in range(m.line, m.end_line + 1)})
+        elif trees:
+            data = a.coverage_data or _coverage_map(trees[0], max(1, a.jobs), a.with_runs)
+            line_map.update(_line_tests(data))
         lock = threading.Lock()
         t0 = time.perf_counter()
 
@@ -316,11 +350,16 @@ def main() -> int:
     print("| module | mutants | killed | survived | unreached | equivalent | killed of the rest |")
     print("|---|---|---|---|---|---|---|")
     for mod in modules:
+        if a.key and not by_mod[mod]:
+            continue
         print(_row(mod, by_mod[mod]))
         total.update(by_mod[mod])
     print(_row("**all**", total))
     below = [m for m in modules if by_mod[m] and _score(by_mod[m]) < 0.9]
     print(f"\nModules under 90 %: {len(below)} of {len(modules)}")
+    absent = sum(1 for v in verdicts if v.status == "not in log")
+    if absent:
+        print(f"{absent} mutants of this sample are not in {a.from_log} (not judged; use --recheck)")
     survivors = sorted(
         (v for v in verdicts if v.status in ("survived", "unreached")), key=lambda v: v.mutant.key
     )
