@@ -28,6 +28,8 @@ import numpy as np
 
 from swarmphys import import_map, load_scenario, run_coverage
 from swarmphys.scenario.spec import EventSpec, Scenario
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the tests/ package, run as a script
 from tests.floors.maps import ARENA_EVENTS, pillared_arena
 
 THESIS_LINKS = {3: 7, 5: 5, 6: 1}  # Figs. 10.2-10.4: links left for a triangle, pentagon, hexagon

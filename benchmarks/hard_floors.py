@@ -14,11 +14,14 @@ import argparse
 import sys
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 
 from swarmphys import run_coverage
 from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the tests/ package, run as a script
 from tests.floors import builders as floors
 
 WIDTHS = (0.6, 1.0, 1.5, 1.8, 2.0)

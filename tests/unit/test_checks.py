@@ -12,6 +12,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -219,3 +220,27 @@ def test_leak_guard_fails_tests_that_leak_state(tmp_path: Path) -> None:
     assert "working directory changed" in errors["test_chdir"]
     assert "SWARMPHYS_LEAK" in errors["test_env"]
     assert "leak.txt" in errors["test_file_in_repository"]
+
+
+def test_every_benchmark_imports_when_run_as_its_docstring_says() -> None:
+    """Catches a benchmark that imports the tests' floors but only runs with the repository root
+    on sys.path: `python benchmarks/x.py` puts benchmarks/ first, not the root, so each script
+    must find `tests` itself. Every script's top level runs from another folder, as a user would."""
+    scripts = sorted(str(p) for p in (ROOT / "benchmarks").glob("*.py") if not p.name.startswith("_"))
+    probe = (
+        "import runpy, sys\n"
+        "for f in sys.argv[1:]:\n"
+        "    sys.path[0] = f.rsplit('/', 1)[0]\n"
+        "    runpy.run_path(f, run_name='benchmark_probe')\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    proc = subprocess.run(
+        [sys.executable, "-c", probe, *scripts],
+        cwd=tempfile.gettempdir(),
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert len(scripts) >= 15  # the probe saw the benchmarks, not an empty folder
