@@ -129,3 +129,20 @@ def test_car_driven_at_a_wall_fires_its_touch_sensor_and_stops() -> None:
     assert front and all(t.sensor == 0 for t in front)  # the sensor facing the heading
     assert w.position(1)[0] == pytest.approx(2.0 - R, abs=0.03 * R)
     assert abs(car.speed) < 1e-9  # stopped: it drives no further and (7.3) turns no further
+
+
+def test_a_car_told_to_stand_still_reports_no_speed_while_it_steers() -> None:
+    """Catches a standing car that reports a speed: after driving, a step at v = 0 (wheels
+    turning) drives no chord, so the realised speed is 0 and the body neither moves nor turns."""
+    w, car = _world_car([((-50, -50), (-49, -50))], (0.0, 0.0), 0.3)
+    for _ in range(5):
+        car.command(MODEL.max_speed, 0.0)
+        w.step()
+        car.settle()
+    assert car.speed == pytest.approx(MODEL.max_speed)  # it was moving
+    before, heading = w.position(1), w.angle(1)
+    car.command(0.0, MODEL.max_steer_rate)
+    w.step()
+    car.settle()
+    assert car.speed == 0.0
+    assert w.position(1) == pytest.approx(before, abs=1e-12) and w.angle(1) == pytest.approx(heading)
