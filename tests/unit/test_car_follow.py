@@ -139,3 +139,33 @@ def test_a_car_that_cannot_reverse_never_strokes_backward() -> None:
         v, omega = f.command(Odometry(0.0, 0.0, 0.0), 0.0, _wall_ahead(0.01))
         assert v == 0.0 and omega > 0.0
     assert f.stroke != -1
+
+
+def test_a_rerouted_car_drops_its_k_turn_and_drives_the_law() -> None:
+    """Catches a reroute that leaves the car in a K-turn stroke: backed off a wall ahead
+    (stroke -1), then given a new route with the way clear, the car drives the law at once,
+    even though its waypoint is 31 degrees off its heading (more than the 25 degrees at which a
+    stroke ends by itself)."""
+    target = (1.0, 0.6)  # atan(0.6) = 31 degrees to the left
+    f = _follower([target])
+    o = Odometry(0.0, 0.0, 0.0)
+    f.command(o, 0.0, _wall_ahead(0.01))
+    assert f.stroke == -1  # backing off the wall
+    f.reroute([target])
+    assert (f.leg, f.stroke) == (0, 0)
+    assert f.command(o, 0.0, _open) == pytest.approx(control("heuristic", o, target, f.params))
+    assert f.stroke == 0 and f.strokes == 1  # no new stroke begun
+
+
+def test_arrival_needs_the_car_below_a_twentieth_of_its_top_speed() -> None:
+    """Catches a loosened stop test: a car on its last leg within L of the target has arrived
+    only when its speed is below 5 % of v_FOR; at exactly 5 % it is still moving (the rough law,
+    which never slows to a stop, arrives at any speed)."""
+    f = _follower([(2.0, 0.0)])
+    L, v_for = f.model.wheelbase, f.model.max_speed
+    here = (2.0 - 0.5 * L, 0.0)
+    assert f.arrived(Odometry(*here, 0.0, speed=0.049 * v_for))
+    assert not f.arrived(Odometry(*here, 0.0, speed=0.05 * v_for))
+    assert not f.arrived(Odometry(*here, 0.0, speed=-0.05 * v_for))  # backing in at 5 %: moving too
+    rough = _follower([(2.0, 0.0)], law="rough")
+    assert rough.arrived(Odometry(*here, 0.0, speed=0.5 * v_for))
