@@ -79,3 +79,16 @@ def test_a_table_of_another_sweep_is_refused(tmp_path: Path) -> None:
         t.append(_row("a"))
     with pytest.raises(ValueError, match=r"no column 'coverage\.rules'"):
         ResultsTable(path, ["radius", "visibility", "coverage.rules"]).open()
+
+
+def test_a_closed_table_takes_no_rows_and_closes_again_quietly(tmp_path: Path) -> None:
+    """Catches close() that leaves the file open (rows still appended after it) or fails when
+    called twice (the sweep closes the table in a finally, after a with block may have)."""
+    path = tmp_path / "results.csv"
+    t = ResultsTable(path, ["radius", "visibility"]).open()
+    t.append(_row("a"))
+    t.close()
+    with pytest.raises(ValueError, match="table is not open"):
+        t.append(_row("b"))
+    t.close()
+    assert list(read_results(path)["run_id"]) == ["a"]
