@@ -1,0 +1,76 @@
+"""The coverage phase's moves under the homing motion (phases/homing_moves.py): the push's
+reconnect and the placement-error figures."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from swarmphys import load_scenario, run_coverage
+from swarmphys.phases.coverage import CoveragePhase
+from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
+
+Point = tuple[float, float]
+R_V = 2.5
+# Homing places links at its reach, 0.97 r_v; a mover that drives back to find the robot behind
+# it goes on 5 % of that reach past the point where it first sees it: the gap between them ends
+# r_v - 0.05 * 0.97 * r_v = 2.5 - 0.12125 = 2.37875.
+RECONNECTED_GAP = R_V - 0.05 * 0.97 * R_V
+
+
+def _hall() -> CoveragePhase:
+    """A 20 x 6 hall under the homing motion, its base robot at (1, 3), nothing deployed yet."""
+    scn = validate(
+        Scenario(
+            name="hall",
+            description="",
+            boundary=((0.0, 0.0), (20.0, 0.0), (20.0, 6.0), (0.0, 6.0)),
+            base_stations=((1.0, 3.0),),
+            robot=RobotSpec(0.05, R_V),
+            coverage=CoverageParams(motion="homing"),
+        )
+    )
+    return CoveragePhase(scn)
+
+
+def _place(sim: CoveragePhase, p: Point) -> tuple[int, int]:
+    """A new slot and a robot standing in it at p: (slot, robot)."""
+    slot, rid = sim.planner.new_slot(), sim.episode.spawn(p)
+    sim.episode.assign(slot, rid)
+    return slot, rid
+
+
+def test_a_mover_that_overshot_out_of_sight_drives_back_to_the_robot_behind() -> None:
+    """Catches a push that leaves a mover out of sight of the robot that took the slot behind
+    it (no reconnect for a living robot behind), or that stops it on the edge of sight (the
+    margin divided by the reach instead of times it)."""
+    sim = _hall()
+    ep, moves = sim.episode, sim.deployment.homing
+    assert moves is not None
+    (base,) = ep.bases
+    s1, mover = _place(sim, (3.0, 3.0))
+    s2, driver = _place(sim, (5.0, 3.0))
+    moves.note_start(driver)  # the driver sets off from slot s2 ...
+    ep.world.remove_robot(driver)  # ... and is gone on to its new place
+    newcomer = ep.spawn(ep.bases[base])
+    moves.launch(newcomer, ep.robot_at[base])
+    # odometry remembers the link s1-s2 as 3.5 long (it is 2): no landmark corrects it, the mover
+    # dead-reckons to x = 6.5, 3.5 from the newcomer that took s1, out of its sight (r_v = 2.5)
+    moves.lengths[frozenset((base, s1))] = 2.0
+    moves.lengths[frozenset((s1, s2))] = 3.5
+    arrived = moves.push([newcomer, mover], [s1, s2], [base, s1], [driver], [newcomer])
+    assert arrived == {newcomer: True, mover: True}
+    assert ep.camera.look(mover, {newcomer}).bearings  # the chain to the base station holds
+    gap = math.dist(ep.world.position(mover), ep.world.position(newcomer))
+    assert gap == pytest.approx(RECONNECTED_GAP, abs=0.01)
+    assert moves.figures()["reconnected"] == 1
+
+
+def test_a_homing_run_that_places_no_robot_reports_no_placement_error() -> None:
+    """Catches a placement error made up when nothing was measured: a run in which no robot
+    finds room beside the base station reports mean and max error 0 over 0 placements."""
+    m = run_coverage(load_scenario("rect-25x20", radius=2.4, motion="homing")).metrics
+    assert not m["complete"] and m["robots"] == 1
+    assert m["placements_measured"] == 0
+    assert m["placement_error_mean"] == 0.0 and m["placement_error_max"] == 0.0

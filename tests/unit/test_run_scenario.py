@@ -1,0 +1,67 @@
+"""A whole run, coverage then the events (phases/run.py's run_scenario)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from swarmphys.phases.episode import Hooks
+from swarmphys.phases.results import STOPPED
+from swarmphys.phases.run import run_scenario
+from swarmphys.scenario.spec import EventSpec, RobotSpec, Scenario, validate
+
+Point = tuple[float, float]
+# the figures that differ between two runs of one scenario: wall-clock times
+TIMES = ("wall_time_s", "planner_time_s", "sensing_time_s", "physics_time_s")
+
+
+def _room(bases: tuple[Point, ...] = ((5.0, 4.0),), events: tuple[EventSpec, ...] = ()) -> Scenario:
+    """A 10 x 8 room, r_v = 3: a run of some tenths of a second."""
+    return validate(
+        Scenario(
+            name="room",
+            description="",
+            boundary=((0.0, 0.0), (10.0, 0.0), (10.0, 8.0), (0.0, 8.0)),
+            base_stations=bases,
+            robot=RobotSpec(0.1, 3.0),
+            events=events,
+        )
+    )
+
+
+def _figures(metrics: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in metrics.items() if k not in TIMES}
+
+
+def test_a_scenario_without_events_has_no_dispatch_phase() -> None:
+    """Catches the dispatch phase starting on a scenario with no event: its result would carry
+    a dispatch part (of no events) and the last frame of a phase that never was."""
+    result = run_scenario(_room())
+    assert result.metrics["complete"]
+    assert result.dispatch is None and result.last is None
+
+
+def test_a_run_stopped_during_coverage_dispatches_no_event() -> None:
+    """Catches the dispatch phase starting after the user stopped the run (q, Ctrl-C) in the
+    coverage phase: the events wait for a run that goes on."""
+    scn = _room(events=(EventSpec((8.0, 6.0)),))
+    result = run_scenario(scn, hooks=Hooks(stop=lambda: STOPPED))
+    assert result.metrics["incomplete_reason"] == STOPPED
+    assert result.dispatch is None
+
+
+def test_footprints_are_measured_only_on_request() -> None:
+    """Catches footprints measured by default: they cost about a quarter of a run with several
+    base stations, and a run that did not ask has no drive_gap_min / push_gap_min figures."""
+    two = _room(bases=((1.0, 4.0), (9.0, 4.0)))
+    assert "drive_gap_min" not in run_scenario(two).metrics
+    asked = run_scenario(two, footprints=True).metrics
+    assert "drive_gap_min" in asked and "push_gap_min" in asked
+
+
+def test_the_default_run_is_the_incremental_one() -> None:
+    """Catches a run_scenario that by default recomputes the planner's whole state every cycle
+    (the baseline the benchmarks compare against) instead of repairing it locally: its figures
+    must be those of incremental=True (the baseline relabels every hop, hop_recomputes > 0)."""
+    scn = _room()
+    assert _figures(run_scenario(scn).metrics) == _figures(run_scenario(scn, incremental=True).metrics)
+    assert run_scenario(scn, incremental=False).metrics["hop_recomputes"] > 0
