@@ -1,13 +1,19 @@
 """Where an event's cars go (phases/dispatch_plan.py): the reason the state file gives for each
-polygon corner that had to move, recomputed from the floor's geometry and the robots' places."""
+polygon corner that had to move, recomputed from the floor's geometry and the robots' places;
+and how far out a car with no route to its corner looks for a target it can reach."""
 
 from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
+
+import pytest
 
 from swarmphys import run_coverage
+from swarmphys.phases.dispatch_plan import Plan, RoutePlanner
 from swarmphys.scenario.spec import EventSpec, RobotSpec, Scenario, validate
+from swarmphys.world.physics import World
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
@@ -19,6 +25,13 @@ ROBOT_ROOM = 2.0 * R + R  # ... and its body of radius R keeps 2 R from a standi
 FIRE = (5.3, 3.2)  # 0.7 m from the east wall: corners fall outside, and one is unreachable
 
 Point = tuple[float, float]
+Reach = Callable[[int, list[Point]], Callable[[Point], bool]]
+
+# A car with no route to its corner looks on the polygon's circle (radius RHO) and on circles
+# R, 2 R, 3 R, 4 R farther out for a point it can reach (the comment on `_WIDER`).
+RHO = 1.0
+CORNER = (RHO, 0.0)  # the event at the origin, the car's corner due east
+FARTHEST = RHO + 4.0 * R  # 1.8: the outermost circle searched
 
 
 def _expected_reason(p: Point, standing: list[Point]) -> str:
@@ -54,3 +67,35 @@ def test_each_moved_corner_says_why_it_moved() -> None:
     assert {"in an obstacle or outside the floor", "unreachable or too close to another target"} <= set(
         expected.values()
     )
+
+
+def _room() -> Scenario:
+    """A 10 x 10 room round the origin (its walls only matter: they are far from the search)."""
+    return Scenario(
+        "room", ((-5.0, -5.0), (5.0, -5.0), (5.0, 5.0), (-5.0, 5.0)), ((0.0, 0.0),), RobotSpec(R, RV)
+    )
+
+
+def _reachable_beyond(d: float) -> Reach:
+    """A car that can reach every point farther than d from the event, and no nearer one."""
+    return lambda _car, _others: lambda p: math.hypot(*p) > d
+
+
+def _retarget(reach: Reach) -> Plan:
+    """The plan of car 7, assigned CORNER but with no route to it, once retargeted."""
+    scn = _room()
+    planner = RoutePlanner(World(scn.walls(), R), scn)
+    plan = Plan({7: CORNER}, {}, {7: [CORNER]}, {7})
+    return planner._retarget(plan, [], (0.0, 0.0), RHO, reach, lambda _car, p: [p])
+
+
+def test_a_car_without_a_route_looks_up_to_4_r_beyond_the_polygon() -> None:
+    """Catches a search for a reachable target that goes on past the documented circles (up to
+    4 R beyond the polygon's): a car that can reach nothing nearer than 4.5 R beyond stays, and
+    says why; one that can reach 3.5 R beyond goes to the circle 4 R beyond, by its corner."""
+    near = _retarget(_reachable_beyond(RHO + 3.5 * R))
+    assert near.targets[7] == pytest.approx((FARTHEST, 0.0))
+    assert near.moved[7] == (CORNER, "unreachable for its car") and not near.stays
+    far = _retarget(_reachable_beyond(RHO + 4.5 * R))
+    assert 7 not in far.targets and 7 not in far.routes
+    assert "no route keeping 0.4 m from every wall" in far.stays[7]
