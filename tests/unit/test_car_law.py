@@ -150,3 +150,15 @@ def test_a_car_at_rest_has_no_hysteresis_either_way() -> None:
     assert reverse_sign(ts - 0.5 * band, 1.0, 0.5, moving=0.0, hysteresis=band) == 1
     assert reverse_sign(ts + 0.5 * band, 1.0, 0.5, moving=0.3, hysteresis=band) == 1  # keeps going
     assert reverse_sign(ts - 0.5 * band, 1.0, 0.5, moving=-0.3, hysteresis=band) == -1  # keeps backing
+
+
+def test_an_odometry_of_a_pose_alone_is_a_car_at_rest() -> None:
+    """Catches a default rate that is not zero: Odometry(x, y, theta) describes a car standing
+    still, so the line of sight to any target does not turn and neither law steers. Worked by
+    hand for the rough law, target (0, 5) from the origin: v = k_v d = 5, theta'* = (x' dy - y' dx)
+    / d^2 = 0 and omega = k_o (0 - 0) = 0."""
+    o = Odometry(0.0, 0.0, 0.0)
+    assert (o.vx, o.vy, o.theta_dot, o.speed) == (0.0, 0.0, 0.0, 0.0)
+    assert rough(o, (0.0, 5.0), PARAMS) == pytest.approx((5.0, 0.0))
+    _, omega = heuristic(o, (3.0, 4.0), PARAMS)
+    assert omega == 0.0
