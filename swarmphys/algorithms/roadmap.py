@@ -15,6 +15,8 @@ from collections.abc import Callable, Sequence
 
 import networkx as nx
 
+from swarmphys.algorithms.lattice import Lattice
+
 __all__ = ["Roadmap", "link_midpoints"]
 
 Point = tuple[float, float]
@@ -32,12 +34,16 @@ def link_midpoints(positions: dict[int, Point], links: Sequence[tuple[int, int]]
 
 
 class Roadmap:
-    """A graph of waypoints joined by clear straight legs no longer than `max_leg`."""
+    """A graph of waypoints joined by clear straight legs no longer than `max_leg`; where it has
+    no route, the `lattice` of standing spots (when given) is searched."""
 
-    def __init__(self, points: Sequence[Point], clear: Clear, max_leg: float) -> None:
+    def __init__(
+        self, points: Sequence[Point], clear: Clear, max_leg: float, lattice: Lattice | None = None
+    ) -> None:
         self.points = list(points)
         self.clear = clear
         self.max_leg = max_leg
+        self.lattice = lattice
         g: nx.Graph[int | str] = nx.Graph()  # nodes: point indices, and "start" / "goal" of a query
         g.add_nodes_from(range(len(self.points)))
         for i, p in enumerate(self.points):
@@ -68,7 +74,7 @@ class Roadmap:
         try:
             chain = nx.dijkstra_path(g, "start", "goal")
         except nx.NetworkXNoPath:
-            return None
+            return None if self.lattice is None else self.lattice.route(start, goal, self.clear, first)
         pts = [start] + [self.points[n] for n in chain[1:-1] if isinstance(n, int)] + [goal]
         return self._pull_tight(pts, first)
 

@@ -63,6 +63,7 @@ class _Drive:
     prev: Pose  # and one step ago
     trail: list[Point] = field(default_factory=list)
     done: bool = False
+    arrived: bool = False  # done because it stands at its target (not because it gave up)
     best: float = math.inf
     since: float = 0.0
     wall_touches: int = 0
@@ -102,6 +103,9 @@ class Dispatcher:
         self.coverage_end = self.world.time
         self._last: tuple[DispatchView, str] | None = None
         self._moving: list[int] = []  # cars still driving
+        self._rank: list[int] = []  # right of way: a car waits for those before it
+        self._drives: dict[int, _Drive] = {}  # the cars of the event being driven
+        self._swaps: list[tuple[int, int]] = []  # (stuck car, the arrived car it traded targets with)
         self.entries: list[dict[str, Any]] = []  # the events handled so far (a run can be stopped)
 
     # -- frames -------------------------------------------------------------------------------
@@ -189,6 +193,10 @@ class Dispatcher:
             routes=tuple(tuple(to_world(frame, p) for p in plan.routes[r]) for r in cars),
         )
         drives = self._drive(view, loc, cars, plan.routes, loc.leader, index)
+        if self._swaps:  # cars that traded targets on the way: record where each went
+            world_targets = {r: to_world(frame, drives[r].ctl.route[-1]) for r in cars}
+            entry["targets"] = {str(r): [rounded(v) for v in world_targets[r]] for r in cars}
+        entry["traded"] = [[a, b] for a, b in self._swaps]
         final = {r: self._true_pose(r) for r in group}
         entry["final"] = {str(r): pose_list(final[r]) for r in group}
         left_over = {r: math.dist((final[r].x, final[r].y), world_targets[r]) for r in cars}
@@ -224,26 +232,20 @@ class Dispatcher:
         for r in cars:
             w.set_driven(r, True)
             start = loc.poses[r]
-            ctl = CarFollower(
-                self.model,
-                self.params.law,
-                self.law,
-                routes[r],
-                switch=self.clearance,
-                dt=dt,
-                margin=self.margin,
-            )
+            ctl = self._follower(routes[r])
             drives[r] = _Drive(Car(w, r, self.model), ctl, start, self._true_pose(r), start, start)
             drives[r].trail.append(w.position(r))
         w.drain_touches()
         t0, steps = w.time, 0
         limit = math.ceil(self.params.time_limit / dt)
         # Right of way: the car with the shorter route first; a car waits for those before it.
-        rank = sorted(
+        self._rank = sorted(
             cars, key=lambda r: (Roadmap.length(_xy(drives[r].start_local), drives[r].ctl.route), r)
         )
+        self._drives, self._swaps = drives, []
         while steps < limit and not all(d.done for d in drives.values()):
             self._moving = [r for r in cars if not drives[r].done]
+            rank = list(self._rank)
             for k, r in enumerate(rank):
                 d = drives[r]
                 if not d.done:
@@ -278,6 +280,17 @@ class Dispatcher:
                 d.done, d.time_s = True, w.time - t0
             w.set_driven(r, False)
         return drives
+
+    def _follower(self, route: list[Point]) -> CarFollower:
+        return CarFollower(
+            self.model,
+            self.params.law,
+            self.law,
+            route,
+            switch=self.clearance,
+            dt=self.world.dt,
+            margin=self.margin,
+        )
 
     def _odometry_reading(self, d: _Drive) -> Odometry:
         dt = self.world.dt
@@ -330,7 +343,7 @@ class Dispatcher:
 
     def _check_done(self, d: _Drive, elapsed: float, dt: float) -> None:
         if d.ctl.arrived(self._odometry_reading(d)):
-            d.done, d.time_s = True, elapsed
+            d.done, d.arrived, d.time_s = True, True, elapsed
             self.world.set_driven(d.car.rid, False)
             return
         dist = math.dist((d.est.x, d.est.y), d.ctl.target)
@@ -347,12 +360,42 @@ class Dispatcher:
 
     def _replan(self, d: _Drive) -> None:
         """A new route from where the car is, with the cars that have arrived as obstacles
-        (planning ignored every car; one that stands on its target may now be in the way)."""
+        (planning ignored every car; one that stands on its target may now be in the way).
+        When an arrived car blocks the only way, the two trade targets (the corners of the
+        polygon are interchangeable, 10.2): it drives on to this car's target and this car
+        takes its place."""
         d.replans += 1
         d.best, d.since = math.inf, 0.0
-        route = self.planner.reroute((d.est.x, d.est.y), d.ctl.route[-1], frozenset(self._moving))
+        moving = frozenset(self._moving)
+        here = (d.est.x, d.est.y)
+        route = self.planner.reroute(d.car.rid, here, d.ctl.route[-1], moving)
+        if route is None and self._trade(d, moving):
+            return
         if route is not None:
             d.ctl.reroute(route)
+
+    def _trade(self, d: _Drive, moving: frozenset[int]) -> bool:
+        """Trade targets with the nearest arrived car whose spot d can reach sooner than its own
+        target, when that car has a route to d's target; it goes first. False when none can."""
+        rid, here, goal = d.car.rid, (d.est.x, d.est.y), d.ctl.route[-1]
+        arrived = [b for b, e in self._drives.items() if e.arrived]
+        for b in sorted(arrived, key=lambda b: (math.dist(here, _xy(self._drives[b].est)), b)):
+            e = self._drives[b]
+            mine = self.planner.reroute(rid, here, e.ctl.route[-1], moving | {b})
+            if mine is None or Roadmap.length(here, mine) >= math.dist(here, goal):
+                continue  # b's spot is not on d's way (no nearer than d's own target)
+            theirs = self.planner.reroute(b, _xy(e.est), goal, moving | {b})
+            if theirs is None:
+                continue  # b cannot leave for d's target
+            e.ctl = self._follower(theirs)
+            e.done, e.arrived, e.best, e.since, e.replans = False, False, math.inf, 0.0, 0
+            self.world.set_driven(b, True)
+            d.ctl.reroute(mine)
+            self._rank.remove(b)
+            self._rank.insert(0, b)
+            self._swaps.append((rid, b))
+            return True
+        return False
 
     def _sees(self, a: int, b: int) -> bool:
         pa, pb = self.world.position(a), self.world.position(b)

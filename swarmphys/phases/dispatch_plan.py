@@ -17,6 +17,7 @@ from scipy.optimize import linear_sum_assignment
 from shapely.geometry import Point as ShPoint
 
 from swarmphys.algorithms.detection import EventReading
+from swarmphys.algorithms.lattice import Lattice
 from swarmphys.algorithms.localisation import Localisation, Pose, compose
 from swarmphys.algorithms.roadmap import Roadmap, link_midpoints
 from swarmphys.algorithms.targets import circle_search, polygon_targets
@@ -29,6 +30,7 @@ __all__ = ["Plan", "RoutePlanner", "to_world"]
 Point = tuple[float, float]
 
 _WIDER = 4  # circles of radius d_0 + R, ..., d_0 + 4 R searched when the polygon's has no room
+_STEP = 0.4  # the lattice of standing spots, in robot radii: finer than a gap's clearance band
 
 
 def to_world(frame: Pose, p: Point) -> Point:
@@ -60,6 +62,7 @@ class RoutePlanner:
         self.near = 2.0 * self.radius + self.clearance
         self._free = free_space(scn)
         self._waypoints: list[Point] = []  # the roadmap's nodes of the event being handled (leader frame)
+        self._box: tuple[Point, Point] = ((0.0, 0.0), (0.0, 0.0))  # where its lattice lies
         self._frame = Pose(0.0, 0.0, 0.0)  # the leader's true pose (leader frame -> world)
 
     def plan(
@@ -91,7 +94,8 @@ class RoutePlanner:
         standing = {r: (p.x, p.y) for r, p in loc.poses.items() if r not in ignore}
         links = [(a, b) for a in standing for b in readings[a].bearings if b in standing and a < b]
         self._waypoints, self._frame = link_midpoints(standing, links), frame
-        roadmap = Roadmap(self._waypoints, clear, self.scn.robot.visibility)
+        self._box = _box([*starts.values(), loc.event], rho + 2.0 * self.clearance + _WIDER * self.radius)
+        roadmap = Roadmap(self._waypoints, clear, self.scn.robot.visibility, self._lattice(clear))
         taken: list[Point] = [] if leader_moves else [(0.0, 0.0)]
         moved: dict[int, tuple[Point, str]] = {}
         fixed: list[Point] = []
@@ -173,9 +177,10 @@ class RoutePlanner:
             moved.setdefault(r, (corner, "unreachable for its car"))
         return Plan(targets, moved, routes, set(), stays)
 
-    def reroute(self, start: Point, goal: Point, moving: frozenset[int]) -> list[Point] | None:
-        """A new route (leader frame) from where a stuck car is, on the event's roadmap, with
-        every car but the `moving` ones as obstacles (None: no chain of clear legs)."""
+    def reroute(self, rid: int, start: Point, goal: Point, moving: frozenset[int]) -> list[Point] | None:
+        """A new route (leader frame) for car rid from where it is, on the event's roadmap, with
+        every car but the `moving` ones as obstacles (None: no chain of clear legs). The legs
+        that leave its spot keep what room it has there, as at the start of the drive."""
         frame = self._frame
 
         def clear(a: Point, b: Point) -> bool:
@@ -183,7 +188,13 @@ class RoutePlanner:
                 to_world(frame, a), to_world(frame, b), self.clearance, ignore=moving
             )
 
-        return Roadmap(self._waypoints, clear, self.scn.robot.visibility).route(start, goal)
+        leaving = self._leaving(rid, frame, moving | {rid})
+        roadmap = Roadmap(self._waypoints, clear, self.scn.robot.visibility, self._lattice(clear))
+        return roadmap.route(start, goal, leaving)
+
+    def _lattice(self, clear: Callable[[Point, Point], bool]) -> Lattice:
+        """The standing spots of the event's box, with the same look as the legs."""
+        return Lattice(lambda p: clear(p, p), _STEP * self.radius, *self._box)
 
     def _leaving(self, rid: int, frame: Pose, ignore: frozenset[int]) -> Callable[[Point, Point], bool]:
         """The look along a leg that leaves where car rid stands: the margin is what it has there
@@ -206,6 +217,12 @@ class RoutePlanner:
         if not self.world.path_clear(p, p, self.clearance, ignore=cars):
             return "too close to a standing robot"
         return "unreachable or too close to another target"
+
+
+def _box(pts: Sequence[Point], pad: float) -> tuple[Point, Point]:
+    """The corners of the box round the points, `pad` wider on every side."""
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    return (min(xs) - pad, min(ys) - pad), (max(xs) + pad, max(ys) + pad)
 
 
 def _assign(

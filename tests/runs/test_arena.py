@@ -1,0 +1,52 @@
+"""Dispatch among pillars: the pillared arena of tests/floors/maps.py imported from its occupancy
+grid, one fire between pillars, every car checked against the geometry of the pillars."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from shapely.geometry import Point, Polygon
+
+from swarmphys import import_map, run_coverage
+from swarmphys.scenario.spec import EventSpec
+from tests.floors.maps import ARENA_EVENTS, ARENA_PILLARS, pillared_arena
+
+PILLAR_RADIUS = 0.15  # the grid's discs are 0.3 m across
+R = 0.105
+
+
+@pytest.fixture(scope="module")
+def arena(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
+    return import_map(pillared_arena(tmp_path_factory.mktemp("arena")), radius=R, visibility=1.0).scenario
+
+
+def test_every_fire_of_the_arena_lies_on_the_floor_between_pillars(arena) -> None:  # type: ignore[no-untyped-def]
+    """Catches a fire placed inside a pillar (one of the ten once sat on a pillar's centre, and
+    no robot could see it): each is at least a pillar's radius from every pillar centre, and
+    the scenario accepts it."""
+    for at in ARENA_EVENTS:
+        assert min(math.dist(at, c) for c in ARENA_PILLARS) > PILLAR_RADIUS + R
+        arena.with_overrides(events=[EventSpec(at, lam=2.0, threshold=0.1)])  # raises when off the floor
+
+
+def test_a_car_stuck_behind_an_arrived_car_in_a_gap_trades_targets_and_all_arrive(arena) -> None:  # type: ignore[no-untyped-def]
+    """Catches cars that wait for ever behind a car that arrived first in the gap between two
+    pillars (the way to the stuck car's target): the two trade targets (corners are
+    interchangeable), and every car ends within a wheelbase of a distinct target, outside every
+    pillar, without a wall touch."""
+    scn = arena.with_overrides(events=[EventSpec((2.1, 2.9), lam=2.0, threshold=0.1)])
+    (e,) = run_coverage(scn).dispatch["events"]
+    assert e["status"] == "dispatched"
+    assert e["traded"], "the fire at (2.1, 2.9) has a car behind an arrived one"
+    for stuck, arrived in e["traded"]:
+        assert str(stuck) in e["reached"] and str(arrived) in e["reached"]
+    targets = {r: tuple(t) for r, t in e["targets"].items()}
+    assert len(set(targets.values())) == len(targets)
+    pillars = [Polygon(o) for o in scn.obstacles]
+    for r, t in targets.items():
+        final = e["final"][r][:2]
+        assert math.dist(final, t) <= 0.16  # the wheelbase of a car of R = 0.105 (Table 7.1)
+        assert all(p.distance(Point(final)) >= R - 0.01 for p in pillars)
+    assert all(e["reached"].values())
+    assert sum(e["wall_touches"].values()) == 0
