@@ -68,3 +68,20 @@ def test_gradient_points_at_the_event() -> None:
     """Hand value: lambda = 2 at (1, 0) from the centre: grad = -2 f (1, 0), f = e^-1 / pi."""
     g = Event((0.0, 0.0), 2.0, 1e-9).gradient((1.0, 0.0))
     assert g == pytest.approx((-2.0 * math.exp(-1.0) / math.pi, 0.0))
+
+
+# the scenario file's defaults (formats.md): lambda 1.0, threshold 0.001. Then the peak is
+# 1 / 2 pi = 0.159155 and R_E solves e^(-r^2 / 2) / 2 pi = 0.001: r^2 = 2 ln(1000 / 2 pi)
+# = 2 x 5.06988 = 10.13976, r = 3.18430
+DEFAULT_PEAK = 0.159155
+DEFAULT_SUPPORT = 3.18430
+
+
+def test_an_event_given_only_its_place_has_the_documented_defaults() -> None:
+    """Catches Event's default lambda drifting from the one formats.md gives the scenario file
+    (1.0): an event built with its place alone peaks at 1 / 2 pi and is detectable out to
+    R_E = 3.184 m with the default threshold."""
+    e = Event((1.0, 1.0))
+    assert e.peak == pytest.approx(DEFAULT_PEAK, abs=1e-6)
+    assert e.radius == pytest.approx(DEFAULT_SUPPORT, abs=1e-5)
+    assert e.intensity((1.0 + 3.18, 1.0)) > 0.0 == e.intensity((1.0 + 3.19, 1.0))
