@@ -8,6 +8,7 @@ import numpy as np
 
 from swarmphys import load_scenario
 from swarmphys.phases.coverage import CoveragePhase
+from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
 
 
 def test_a_redundant_robot_cut_off_from_every_base_station_does_not_leave() -> None:
@@ -37,3 +38,37 @@ def test_a_redundant_robot_cut_off_from_every_base_station_does_not_leave() -> N
     assert not sim.removal.remove_redundant(final=True)
     assert sim.removal.removed == 0
     assert ep.robot_at[extra_slot] == extra and extra in ep.world.robot_ids()
+
+
+def test_a_removal_says_a_robot_left_only_when_one_did() -> None:
+    """Catches a removal that reports a robot gone when its going would open a hole: each call
+    of remove_redundant returns True exactly when the count of removed robots went up by one.
+    (In this run, with failures, a robot that failed leaves a useless neighbour whose going
+    would open a hole in the network's bearings: it is tried and stays.)"""
+    room = validate(
+        Scenario(
+            name="room",
+            description="",
+            boundary=((0.0, 0.0), (10.0, 0.0), (10.0, 8.0), (0.0, 8.0)),
+            base_stations=((5.0, 4.0),),
+            robot=RobotSpec(0.1, 3.0),
+            coverage=CoverageParams(p_failure=1 / 3, seed=3, p_rim=1.0),
+        )
+    )
+    sim = CoveragePhase(room)
+    removal = sim.removal
+    calls: list[tuple[bool, bool, int]] = []  # (had candidates, returned, robots removed)
+    remove = removal.remove_redundant
+
+    def spy(final: bool = False) -> bool:
+        had = bool(sim.redundancy.candidates(sim.planner.b, sim.planner.bases))
+        before = removal.removed
+        left = remove(final)
+        calls.append((had, left, removal.removed - before))
+        return left
+
+    removal.remove_redundant = spy  # type: ignore[method-assign]
+    complete, _ = sim.run()
+    sim.finish(complete)
+    assert all(left == (gone == 1) for _, left, gone in calls)
+    assert any(had and gone == 0 for had, _, gone in calls)  # a candidate was tried and stayed
