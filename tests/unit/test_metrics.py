@@ -366,3 +366,24 @@ def test_the_coverage_grid_never_holds_more_samples_than_asked(w: float, h: floa
     assert cell >= 0.05
     if (w / 0.05) * (h / 0.05) > max_points and min(w, h) > 2 * cell:
         assert len(pts) >= max_points / 3
+
+
+# a 2 x 2 room with a 1 x 1 pillar in its middle: sampled with a 3 m cell the grid is one
+# cell, whose centre (1, 1) lies inside the pillar, so the floor has no sample at all
+HOLLOW = Scenario(
+    name="t",
+    boundary=((0, 0), (2, 0), (2, 2), (0, 2)),
+    base_stations=((0.25, 0.25),),
+    robot=RobotSpec(0.1, 1.0),
+    obstacles=(((0.5, 0.5), (1.5, 0.5), (1.5, 1.5), (0.5, 1.5)),),
+)
+
+
+def test_a_tracker_with_no_samples_reports_what_coverage_report_does() -> None:
+    """Catches the live tracker calling a floor with no coverage samples fully covered (1.0)
+    while the whole-floor computation reports 0.0: the caption would claim a coverage the
+    state file does not."""
+    t = CoverageTracker(HOLLOW, 3.0)
+    t.add((0.25, 0.25))
+    assert len(t.samples) == 0 == coverage_report(HOLLOW, np.array([[0.25, 0.25]]), 3.0).n_samples
+    assert t.fraction == 0.0 == coverage_fraction(HOLLOW, np.array([[0.25, 0.25]]), 3.0)
