@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from shapely.geometry import Point, box
 
 from swarmphys import load_scenario, run_coverage
-from swarmphys.analysis.assess import analyse
+from swarmphys.analysis.assess import FinalAnalysis, analyse
 from swarmphys.analysis.homology import betti_numbers, floor_holes
 from swarmphys.analysis.metrics import free_space, sample_grid
 from swarmphys.analysis.reach import coverable, robot_region
@@ -332,3 +332,12 @@ def test_the_betti_numbers_of_no_robot_at_all_are_zero() -> None:
     """Catches an empty network reported as one component: no vertex, no component, no hole."""
     assert betti_numbers([], []) == (0, 0)
     assert betti_numbers([7], [(7, 7)]) == (1, 0)  # a self-link is no edge
+
+
+def test_the_reachable_coverage_is_written_like_coverage_fraction() -> None:
+    """Catches the state file's coverage_reachable written at another precision than
+    coverage_fraction (6 decimals): with nothing unreachable the two are the same measure, so
+    a run that saw 2 samples of 3 must read 0.666667 in both, not 0.6666667 in one."""
+    two_thirds = 2.0 / 3.0
+    fa = FinalAnalysis(two_thirds, (), 0.0, two_thirds, None, (1, 0), 0)
+    assert fa.metrics()["coverage_reachable"] == 0.666667
