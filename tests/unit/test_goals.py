@@ -49,3 +49,16 @@ def test_a_drive_may_take_three_times_the_straight_steps_plus_sixty() -> None:
     m = Mover(w, DiscRobot(0.1), 2.0)
     assert m.step_budget((0.0, 0.0), (0.6, 0.8)) == 97
     assert m.step_budget((0.0, 0.0), (0.0, 0.0)) == 60
+
+
+def test_a_bisector_drive_turned_a_quarter_turn_stops_at_the_same_point_turned() -> None:
+    """Catches a ray-circle cut that mixes up x and y (fx^2 - fy^2 for the squared distance):
+    the wedge of the test above turned by 90 degrees (j at (0, 3), k at 3 m and 240 degrees), so
+    that j now lies off the x axis; the goal turns with it, 2.134 m along the 165-degree
+    bisector, exactly 3.2 m from j."""
+    k = (3.0 * math.cos(math.radians(240)), 3.0 * math.sin(math.radians(240)))
+    where = {1: (0.0, 0.0), 2: (0.0, 3.0), 3: k}
+    g = goal_point(BisectorDrive(1, 2, 3, 1), where, {}, 3.2, 5.0)
+    a = math.radians(165.0)
+    assert g == pytest.approx((2.1340 * math.cos(a), 2.1340 * math.sin(a)), abs=2e-4)
+    assert math.dist(g, where[2]) == pytest.approx(3.2)

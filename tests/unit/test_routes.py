@@ -178,3 +178,17 @@ def test_a_target_moves_round_its_circle_as_far_as_the_opposite_side() -> None:
     got = circle_search(centre, radius, start, fits)
     assert got == pytest.approx((centre[0] + radius * math.cos(cw), centre[1] + radius * math.sin(cw)))
     assert circle_search(centre, radius, start, lambda p: False) is None
+
+
+def test_a_robot_exactly_at_the_arrival_tolerance_of_its_last_point_is_home_and_stays() -> None:
+    """Catches a tightened arrival test on a route: a robot 0.02 R (the arrival tolerance) from
+    the route's only point is there already; it reports success without moving."""
+    from swarmphys.control.drives import Controller
+
+    w = World([((-5.0, -5.0), (5.0, -5.0))], R)
+    home = (0.0, 0.0)
+    start = (0.02 * R, 0.0)  # exactly 0.02 R east of it (at the origin no rounding blurs it)
+    w.add_robot(1, *DiscRobot(R).build(start, 0.0))
+    ctl = Controller(w, DiscRobot(R), 5.0)
+    assert ctl.drive_route(1, [home], near=R)
+    assert w.position(1) == start
