@@ -25,6 +25,7 @@ Point = tuple[float, float]
 Node = tuple[int, int]
 Clear = Callable[[Point, Point], bool]
 
+_GOAL_CELLS = 6  # how far round a goal with no free spot next to it the lattice looks
 _PULL = 40  # a leg of a pulled-tight route skips at most this many lattice spots
 _STEPS = [(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if (dx, dy) != (0, 0)]
 
@@ -52,11 +53,11 @@ class Lattice:
             self._free[n] = self.spot(self.point(n))
         return self._free[n]
 
-    def _near(self, p: Point, clear: Clear) -> list[Node]:
-        """Free nodes within two steps of p that a clear leg joins to p."""
+    def _near(self, p: Point, clear: Clear, cells: int = 2) -> list[Node]:
+        """Free nodes within `cells` steps of p that a clear leg joins to p."""
         cx, cy = round(p[0] / self.step), round(p[1] / self.step)
         out = []
-        for dx, dy in itertools.product(range(-2, 3), repeat=2):
+        for dx, dy in itertools.product(range(-cells, cells + 1), repeat=2):
             n = (cx + dx, cy + dy)
             if self.free(n) and clear(p, self.point(n)):
                 out.append(n)
@@ -92,6 +93,8 @@ class Lattice:
         first = first or clear
         reached = self._flood(start, first)
         ends = [n for n in self._near(goal, clear) if n in reached]
+        if not ends:  # a goal in a tight spot (a car's, between others): look farther round it
+            ends = [n for n in self._near(goal, clear, _GOAL_CELLS) if n in reached]
         if not ends:
             return None
         end = min(ends, key=lambda n: reached[n][0] + math.dist(self.point(n), goal))

@@ -49,6 +49,7 @@ Point = tuple[float, float]
 
 _STALL_S = 10.0  # a car that gets no nearer its waypoint for this long gives up
 _REPLANS = 2  # new routes a stuck car asks for (after half of _STALL_S each) before it gives up
+_CHAIN = 3  # arrived cars at most in one trade of targets
 
 
 @dataclass
@@ -105,7 +106,7 @@ class Dispatcher:
         self._moving: list[int] = []  # cars still driving
         self._rank: list[int] = []  # right of way: a car waits for those before it
         self._drives: dict[int, _Drive] = {}  # the cars of the event being driven
-        self._swaps: list[tuple[int, int]] = []  # (stuck car, the arrived car it traded targets with)
+        self._swaps: list[tuple[int, ...]] = []  # trades: the stuck car, then the arrived cars
         self.entries: list[dict[str, Any]] = []  # the events handled so far (a run can be stopped)
 
     # -- frames -------------------------------------------------------------------------------
@@ -196,7 +197,7 @@ class Dispatcher:
         if self._swaps:  # cars that traded targets on the way: record where each went
             world_targets = {r: to_world(frame, drives[r].ctl.route[-1]) for r in cars}
             entry["targets"] = {str(r): [rounded(v) for v in world_targets[r]] for r in cars}
-        entry["traded"] = [[a, b] for a, b in self._swaps]
+        entry["traded"] = [list(chain) for chain in self._swaps]
         final = {r: self._true_pose(r) for r in group}
         entry["final"] = {str(r): pose_list(final[r]) for r in group}
         left_over = {r: math.dist((final[r].x, final[r].y), world_targets[r]) for r in cars}
@@ -375,27 +376,46 @@ class Dispatcher:
             d.ctl.reroute(route)
 
     def _trade(self, d: _Drive, moving: frozenset[int]) -> bool:
-        """Trade targets with the nearest arrived car whose spot d can reach sooner than its own
-        target, when that car has a route to d's target; it goes first. False when none can."""
+        """Trade targets along a chain of arrived cars (the corners are interchangeable, 10.2):
+        d takes the spot of an arrived car nearer to it than its own target, that car the spot
+        of the next, and the last drives on to d's target; the last goes first. Chains of up to
+        _CHAIN arrived cars, the nearest first. False when none works."""
         rid, here, goal = d.car.rid, (d.est.x, d.est.y), d.ctl.route[-1]
         arrived = [b for b, e in self._drives.items() if e.arrived]
-        for b in sorted(arrived, key=lambda b: (math.dist(here, _xy(self._drives[b].est)), b)):
+        # each candidate: the chain so far (d first) and the route of each member to the next
+        paths: list[tuple[list[int], list[list[Point]]]] = [([rid], [])]
+        for _ in range(_CHAIN):
+            longer = []
+            for chain, legs in paths:
+                x = chain[-1]
+                at = here if x == rid else _xy(self._drives[x].est)
+                for y in sorted(arrived, key=lambda b: (math.dist(at, _xy(self._drives[b].est)), b)):
+                    if y in chain:
+                        continue
+                    ignore = moving | frozenset(chain[1:]) | {y}
+                    leg = self.planner.reroute(x, at, self._drives[y].ctl.route[-1], ignore, into=y)
+                    if leg is None or (x == rid and Roadmap.length(here, leg) >= math.dist(here, goal)):
+                        continue  # y's spot is not on the way (for d: no nearer than its target)
+                    last = self.planner.reroute(y, _xy(self._drives[y].est), goal, ignore)
+                    if last is not None:
+                        self._commit_trade([*chain, y], [*legs, leg, last])
+                        return True
+                    longer.append(([*chain, y], [*legs, leg]))
+            paths = longer
+        return False
+
+    def _commit_trade(self, chain: list[int], routes: list[list[Point]]) -> None:
+        """Each car of the chain drives its new route (the first, stuck one, is already driving);
+        the arrived ones drive again, the last of them first."""
+        self._drives[chain[0]].ctl.reroute(routes[0])
+        for b, route in zip(chain[1:], routes[1:], strict=True):
             e = self._drives[b]
-            mine = self.planner.reroute(rid, here, e.ctl.route[-1], moving | {b})
-            if mine is None or Roadmap.length(here, mine) >= math.dist(here, goal):
-                continue  # b's spot is not on d's way (no nearer than d's own target)
-            theirs = self.planner.reroute(b, _xy(e.est), goal, moving | {b})
-            if theirs is None:
-                continue  # b cannot leave for d's target
-            e.ctl = self._follower(theirs)
+            e.ctl = self._follower(route)
             e.done, e.arrived, e.best, e.since, e.replans = False, False, math.inf, 0.0, 0
             self.world.set_driven(b, True)
-            d.ctl.reroute(mine)
             self._rank.remove(b)
             self._rank.insert(0, b)
-            self._swaps.append((rid, b))
-            return True
-        return False
+        self._swaps.append(tuple(chain))
 
     def _sees(self, a: int, b: int) -> bool:
         pa, pb = self.world.position(a), self.world.position(b)

@@ -177,19 +177,28 @@ class RoutePlanner:
             moved.setdefault(r, (corner, "unreachable for its car"))
         return Plan(targets, moved, routes, set(), stays)
 
-    def reroute(self, rid: int, start: Point, goal: Point, moving: frozenset[int]) -> list[Point] | None:
+    def reroute(
+        self, rid: int, start: Point, goal: Point, moving: frozenset[int], into: int | None = None
+    ) -> list[Point] | None:
         """A new route (leader frame) for car rid from where it is, on the event's roadmap, with
         every car but the `moving` ones as obstacles (None: no chain of clear legs). The legs
-        that leave its spot keep what room it has there, as at the start of the drive."""
+        that leave its spot keep what room it has there, as at the start of the drive; with
+        `into` (a car whose spot is the goal, leaving it), the legs that end there keep what
+        room that car has."""
         frame = self._frame
 
-        def clear(a: Point, b: Point) -> bool:
+        def full(a: Point, b: Point) -> bool:
             return self.world.path_clear(
                 to_world(frame, a), to_world(frame, b), self.clearance, ignore=moving
             )
 
+        arriving = full if into is None else self._leaving(into, frame, moving | {into})
+
+        def clear(a: Point, b: Point) -> bool:
+            return arriving(a, b) if goal in (a, b) else full(a, b)
+
         leaving = self._leaving(rid, frame, moving | {rid})
-        roadmap = Roadmap(self._waypoints, clear, self.scn.robot.visibility, self._lattice(clear))
+        roadmap = Roadmap(self._waypoints, clear, self.scn.robot.visibility, self._lattice(full))
         return roadmap.route(start, goal, leaving)
 
     def _lattice(self, clear: Callable[[Point, Point], bool]) -> Lattice:

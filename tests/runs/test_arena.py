@@ -30,17 +30,19 @@ def test_every_fire_of_the_arena_lies_on_the_floor_between_pillars(arena) -> Non
         arena.with_overrides(events=[EventSpec(at, lam=2.0, threshold=0.1)])  # raises when off the floor
 
 
-def test_a_car_stuck_behind_an_arrived_car_in_a_gap_trades_targets_and_all_arrive(arena) -> None:  # type: ignore[no-untyped-def]
+@pytest.mark.parametrize("at", [(2.1, 2.9), (2.9, 2.1)])
+def test_a_car_stuck_behind_an_arrived_car_in_a_gap_trades_targets_and_all_arrive(arena, at) -> None:  # type: ignore[no-untyped-def]
     """Catches cars that wait for ever behind a car that arrived first in the gap between two
-    pillars (the way to the stuck car's target): the two trade targets (corners are
+    pillars (the way to the stuck car's target): they trade targets (corners are
     interchangeable), and every car ends within a wheelbase of a distinct target, outside every
-    pillar, without a wall touch."""
-    scn = arena.with_overrides(events=[EventSpec((2.1, 2.9), lam=2.0, threshold=0.1)])
+    pillar, without a wall touch. At (2.9, 2.1) the arrived car's spot is tighter than a car's
+    clearance (its neighbours arrived close), so the way into it keeps the room that car had."""
+    scn = arena.with_overrides(events=[EventSpec(at, lam=2.0, threshold=0.1)])
     (e,) = run_coverage(scn).dispatch["events"]
     assert e["status"] == "dispatched"
-    assert e["traded"], "the fire at (2.1, 2.9) has a car behind an arrived one"
-    for stuck, arrived in e["traded"]:
-        assert str(stuck) in e["reached"] and str(arrived) in e["reached"]
+    assert e["traded"], f"the fire at {at} has a car behind an arrived one"
+    for chain in e["traded"]:  # the stuck car, then the arrived cars whose targets moved along
+        assert len(chain) >= 2 and all(str(r) in e["reached"] for r in chain)
     targets = {r: tuple(t) for r, t in e["targets"].items()}
     assert len(set(targets.values())) == len(targets)
     pillars = [Polygon(o) for o in scn.obstacles]

@@ -114,3 +114,22 @@ def test_a_step_that_is_not_positive_is_refused() -> None:
     """Catches a lattice built with step 0 (an endless loop of spots at one point)."""
     with pytest.raises(ValueError, match="step must be positive"):
         Lattice(lambda p: True, 0.0, (0.0, 0.0), (1.0, 1.0))
+
+
+def test_a_goal_closer_to_a_wall_than_the_clearance_is_reached_from_the_spots_round_it() -> None:
+    """Catches a lattice that only joins a goal to the spots right next to it: a car's spot
+    0.10 m from a wall (where the car that stood there had that little room) has no spot within
+    two steps where the full clearance fits; the legs that end there keep 0.09 m, and the
+    lattice finds one from farther round."""
+    wall = [((-3.0, 0.0), (3.0, 0.0))]
+    full = _clear_fn(wall)
+    goal = (0.3, 0.10)
+
+    def clear(p: Point, q: Point) -> bool:
+        if goal in (p, q):
+            return all(_segments_distance(p, q, a, b) >= 0.09 for a, b in wall)
+        return full(p, q)
+
+    lattice = Lattice(lambda p: full(p, p), STEP, (-1.5, -2.0), (1.5, 2.0))
+    route = lattice.route((-0.5, 0.8), goal, clear)
+    assert route is not None and route[-1] == goal
