@@ -393,7 +393,7 @@ class Dispatcher:
                     if y in chain:
                         continue
                     ignore = moving | frozenset(chain[1:]) | {y}
-                    leg = self.planner.reroute(x, at, self._drives[y].ctl.route[-1], ignore, into=y)
+                    leg = self.planner.reroute(x, at, _xy(self._drives[y].est), ignore, into=y)
                     if leg is None or (x == rid and Roadmap.length(here, leg) >= math.dist(here, goal)):
                         continue  # y's spot is not on the way (for d: no nearer than its target)
                     last = self.planner.reroute(y, _xy(self._drives[y].est), goal, ignore)

@@ -186,31 +186,39 @@ class RoutePlanner:
         `into` (a car whose spot is the goal, leaving it), the legs that end there keep what
         room that car has."""
         frame = self._frame
+        mine = self._room(rid, moving | {rid})
+        theirs = self.clearance if into is None else self._room(into, moving | {into})
+
+        def look(radius: float) -> Callable[[Point, Point], bool]:
+            def clear(a: Point, b: Point) -> bool:
+                r = min(radius, theirs) if goal in (a, b) else radius
+                return self.world.path_clear(to_world(frame, a), to_world(frame, b), r, ignore=moving)
+
+            return clear
 
         def full(a: Point, b: Point) -> bool:
             return self.world.path_clear(
                 to_world(frame, a), to_world(frame, b), self.clearance, ignore=moving
             )
 
-        arriving = full if into is None else self._leaving(into, frame, moving | {into})
-
-        def clear(a: Point, b: Point) -> bool:
-            return arriving(a, b) if goal in (a, b) else full(a, b)
-
-        leaving = self._leaving(rid, frame, moving | {rid})
-        roadmap = Roadmap(self._waypoints, clear, self.scn.robot.visibility, self._lattice(full))
-        return roadmap.route(start, goal, leaving)
+        roadmap = Roadmap(
+            self._waypoints, look(self.clearance), self.scn.robot.visibility, self._lattice(full)
+        )
+        return roadmap.route(start, goal, look(mine))
 
     def _lattice(self, clear: Callable[[Point, Point], bool]) -> Lattice:
         """The standing spots of the event's box, with the same look as the legs."""
         return Lattice(lambda p: clear(p, p), _STEP * self.radius, *self._box)
 
+    def _room(self, rid: int, ignore: frozenset[int]) -> float:
+        """The clearance a leg leaving where car rid stands keeps: what it has there when that is
+        less than the roadmap's (a robot coverage parked against a wall)."""
+        room = self.world.gap(rid, self.world.position(rid), self.clearance, ignore - {rid}) + self.radius
+        return min(self.clearance, 0.999 * room)
+
     def _leaving(self, rid: int, frame: Pose, ignore: frozenset[int]) -> Callable[[Point, Point], bool]:
-        """The look along a leg that leaves where car rid stands: the margin is what it has there
-        when that is less than the roadmap's (a robot coverage parked against a wall)."""
-        here = self.world.position(rid)
-        room = self.world.gap(rid, here, self.clearance, ignore - {rid}) + self.radius
-        radius = min(self.clearance, 0.999 * room)
+        """The look along a leg that leaves where car rid stands, with the room it has there."""
+        radius = self._room(rid, ignore)
 
         def clear(a: Point, b: Point) -> bool:
             return self.world.path_clear(to_world(frame, a), to_world(frame, b), radius, ignore=ignore)

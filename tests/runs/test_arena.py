@@ -30,13 +30,14 @@ def test_every_fire_of_the_arena_lies_on_the_floor_between_pillars(arena) -> Non
         arena.with_overrides(events=[EventSpec(at, lam=2.0, threshold=0.1)])  # raises when off the floor
 
 
-@pytest.mark.parametrize("at", [(2.1, 2.9), (2.9, 2.1)])
+@pytest.mark.parametrize("at", [(2.1, 2.9), (2.1, 1.7)])
 def test_a_car_stuck_behind_an_arrived_car_in_a_gap_trades_targets_and_all_arrive(arena, at) -> None:  # type: ignore[no-untyped-def]
     """Catches cars that wait for ever behind a car that arrived first in the gap between two
     pillars (the way to the stuck car's target): they trade targets (corners are
     interchangeable), and every car ends within a wheelbase of a distinct target, outside every
-    pillar, without a wall touch. At (2.9, 2.1) the arrived car's spot is tighter than a car's
-    clearance (its neighbours arrived close), so the way into it keeps the room that car had."""
+    pillar, without a wall touch. At (2.1, 1.7) the trade is a chain of arrived cars, and the
+    spots taken are tighter than a car's clearance (neighbours arrived close), so the way into
+    each keeps the room the car that stood there had."""
     scn = arena.with_overrides(events=[EventSpec(at, lam=2.0, threshold=0.1)])
     (e,) = run_coverage(scn).dispatch["events"]
     assert e["status"] == "dispatched"
