@@ -230,3 +230,76 @@ def test_a_homing_run_covers_the_default_room(rules):
     assert abs(m["robots"] - ideal["robots"]) <= (0 if rules == "swarmphys" else 1)
     assert m["placement_error_mean"] < 0.1 * R
     assert "placement_error_mean" not in ideal
+
+
+def test_a_robot_leaving_its_base_is_let_out_by_odometry_beyond_2_2_radii_and_says_so():
+    """Catches a release that does not report itself: a robot that set off from inside its base
+    station's body passes through it until odometry puts it more than 2.2 R out; then
+    `release_by_odometry` lets it out and answers True (False before), and from then on the base
+    stops it like any body: driven back, it halts touching the base (2 R from its centre)."""
+    w, disc, cam = world_with({})
+    w.add_robot(1, *disc.build((0.0, 0.0), 0.0), base=True)
+    w.add_robot(50, *disc.build((0.0, 0.0), 0.0))
+    w.set_passes_bases(50, True)
+    h = Homing(w, disc, cam, Odometry(w))
+    w.set_driven(50, True)
+    h.odometry.start(50)
+
+    def out(steps: int) -> None:  # 0.8 R a step along +x, as odometry measures it
+        for _ in range(steps):
+            h.motors.command(50, 0.8 * R / w.dt, 0.0)
+            w.step()
+            h.odometry.update(50)
+
+    out(2)  # 1.6 R out: still inside the base's reach
+    assert not h.release_by_odometry(50)
+    out(1)  # 2.4 R out
+    assert h.release_by_odometry(50)
+    for _ in range(10):
+        h.motors.command(50, -0.8 * R / w.dt, 0.0)
+        w.step()
+    assert w.position(50)[0] == pytest.approx(2.0 * R, abs=0.05 * R)
+    assert h.release_by_odometry(50, force=True)  # forced: let out at once, and says so
+
+
+def test_a_mover_held_head_on_by_a_resting_robot_steps_round_it_at_full_speed():
+    """Catches a side-step scaled wrongly (the slide along the body crawling instead of going at
+    the commanded speed): dead-reckoning 2 m along +y at 0.8 R a step (10 steps in free space),
+    a mover meets a resting robot exactly head-on at (0, 1), where the world's slide along the
+    body leaves none of its command. It slides round the body and gets there within twice the free
+    steps; the detour leaves it about one body width (2 R) to the side."""
+    w, disc, cam = world_with({1: (0.0, 1.0)})
+    w.add_robot(50, *disc.build((0.0, 0.0), 0.0))
+    h = Homing(w, disc, cam, Odometry(w))
+    steps = []
+    h.hook = lambda: steps.append(w.position(50))
+    end = h.home_all({50: HomingGoal({}, math.pi / 2, 2.0)})[50]
+    assert end.arrived and not end.by_landmarks
+    assert w.position(50)[1] == pytest.approx(2.0, abs=0.02 * R)
+    assert 1.5 * R < abs(w.position(50)[0]) < 2.5 * R
+    assert len(steps) <= 20
+
+
+def test_the_first_homing_step_is_the_error_times_half_r_v_times_one_and_a_quarter():
+    """Catches a homing gain that starts elsewhere than 1: the first step of a mover near its
+    goal is gain x err x 0.5 r_v (7.2.2's adaptive gain; a step below the 0.8 R cap), the gain
+    having grown from 1 by a quarter as the error first fell. err = |sum_j (u_j - u_j*)| / n is
+    worked out here from the geometry: landmarks at (0, 3) and (3, 0), goal at the origin, the
+    mover 0.1 m east of it (0.052 m: well below the cap of 0.2 m)."""
+    start = (0.1, 0.0)
+    marks = np.array(list(TWO.values()))
+    u_now = (marks - start) / np.linalg.norm(marks - start, axis=1)[:, None]
+    u_goal = marks / np.linalg.norm(marks, axis=1)[:, None]
+    err = float(np.linalg.norm((u_now - u_goal).sum(axis=0))) / len(marks)
+    first = 1.25 * err * 0.5 * R_V
+    assert first == pytest.approx(0.052, abs=1e-3) and first < 0.8 * R
+    w, disc, cam = world_with(TWO)
+    want = desired_at(w, disc, cam, (0.0, 0.0), 0.4)
+    w.add_robot(50, *disc.build(start, 0.4))
+    h = Homing(w, disc, cam, Odometry(w))
+    steps = []
+    h.hook = lambda: steps.append(w.position(50))
+    end = h.home_all({50: HomingGoal(want, math.pi - 0.4)})[50]
+    assert end.arrived and end.by_landmarks
+    assert math.dist(steps[0], start) == pytest.approx(first, rel=1e-6)
+    assert math.dist(steps[0], (0.0, 0.0)) < math.dist(start, (0.0, 0.0))  # toward the goal
