@@ -296,7 +296,9 @@ def cover(
         phase.finish(complete)
     except StopRequested as stop:  # the live window's q or Ctrl-C: outputs written as for any end
         phase.episode.recall_in_flight()
-        complete, reason = False, str(stop) or STOPPED
+        reason = str(stop) or STOPPED
+        result = assess(phase, False, reason, time.perf_counter() - t_start)
+        return replace(result, stop_reason=reason), phase.episode
     return assess(phase, complete, reason, time.perf_counter() - t_start), phase.episode
 
 

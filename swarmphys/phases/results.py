@@ -89,6 +89,7 @@ class CoverageResult:
     trajectories: Trajectories | None = None  # robot paths, cycles and touches, when recorded
     # (physics steps at its end, robots placed) of each deployment cycle: where a video may hurry
     cycles: tuple[tuple[int, int], ...] = ()
+    stop_reason: str | None = None  # why a stop request ended coverage (any reason a hook gave)
 
     @property
     def complete(self) -> bool:
@@ -96,9 +97,12 @@ class CoverageResult:
 
     @property
     def stopped(self) -> bool:
-        """The user ended the run (the live window's q) during coverage or dispatch."""
-        return self.metrics["incomplete_reason"] in (STOPPED, INTERRUPTED) or bool(
-            (self.dispatch or {}).get("stopped")
+        """A stop request ended the run (the live window's q, Ctrl-C or a `stop` hook's reason)
+        during coverage or dispatch."""
+        return (
+            self.stop_reason is not None
+            or self.metrics["incomplete_reason"] in (STOPPED, INTERRUPTED)
+            or bool((self.dispatch or {}).get("stopped"))
         )
 
     @property

@@ -49,6 +49,16 @@ def test_a_run_stopped_during_coverage_dispatches_no_event() -> None:
     assert result.dispatch is None
 
 
+def test_a_stop_hook_with_its_own_reason_ends_the_run_before_any_event() -> None:
+    """Catches a stop that only the two built-in reasons count: `stop=lambda: "time is up"`
+    ended coverage, yet `stopped` was False and the event was dispatched all the same."""
+    scn = _room(events=(EventSpec((8.0, 6.0)),))
+    result = run_scenario(scn, hooks=Hooks(stop=lambda: "time is up"))
+    assert result.metrics["incomplete_reason"] == "time is up"
+    assert result.stopped and result.stop_reason == "time is up"
+    assert result.dispatch is None
+
+
 def test_footprints_are_measured_only_on_request() -> None:
     """Catches footprints measured by default: they cost about a quarter of a run with several
     base stations, and a run that did not ask has no drive_gap_min / push_gap_min figures."""
