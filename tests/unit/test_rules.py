@@ -8,7 +8,10 @@ import math
 
 import pytest
 
+from swarmphys.bodies.disc import DiscRobot
+from swarmphys.control.drives import Controller
 from swarmphys.control.rules import Progress, progressed, released
+from swarmphys.world.physics import World
 
 
 @pytest.mark.parametrize(
@@ -60,3 +63,20 @@ def test_a_robot_leaves_its_base_station_beyond_2_2_radii(d, expected):
     radius = 0.25
     p = (base[0] + d * radius * 0.6, base[1] - d * radius * 0.8)  # d R away, off the axes
     assert released(p, base, radius) is expected
+
+
+@pytest.mark.parametrize("hand", [1, -1])
+def test_a_wall_follower_follows_the_wall_it_touches_not_one_six_tenths_of_r_beyond(hand: int) -> None:
+    """Catches walls counted from too far off for the normal a wall follower follows (the rule:
+    within 0.5 R of contact): in a corridor 2.6 R wide a robot pushed against its top wall A
+    has the bottom wall B 1.6 R from its centre, 0.6 R beyond contact. Only A is followed, so it
+    slides out of the corridor's end and round A to its goal above; were B counted, the two
+    opposite normals would cancel and leave it no wall to follow."""
+    r = 0.1
+    top = ((-1.0, 1.0), (1.0, 1.0))
+    bottom = ((-1.0, 1.0 - 2.6 * r), (1.0, 1.0 - 2.6 * r))
+    w = World([top, bottom], r)
+    w.add_robot(1, *DiscRobot(r).build((0.0, 1.0 - 1.3 * r), 0.0))  # mid-corridor
+    res = Controller(w, DiscRobot(r), 2.5).wall_drive(1, (0.0, 2.0), [], hand=hand)
+    assert res.status == "arrived" and res.stalled and res.rounded
+    assert math.dist(w.position(1), (0.0, 2.0)) <= 0.02 * r
