@@ -16,6 +16,7 @@ from swarmphys.bodies.car import Car, FrontWheeledCar
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.car_follow import CarFollower
 from swarmphys.control.car_law import LawParams, Odometry
+from swarmphys.control.drives import Controller
 from swarmphys.world.physics import World
 
 R = 0.25
@@ -183,8 +184,6 @@ def test_a_target_moves_round_its_circle_as_far_as_the_opposite_side() -> None:
 def test_a_robot_exactly_at_the_arrival_tolerance_of_its_last_point_is_home_and_stays() -> None:
     """Catches a tightened arrival test on a route: a robot 0.02 R (the arrival tolerance) from
     the route's only point is there already; it reports success without moving."""
-    from swarmphys.control.drives import Controller
-
     w = World([((-5.0, -5.0), (5.0, -5.0))], R)
     home = (0.0, 0.0)
     start = (0.02 * R, 0.0)  # exactly 0.02 R east of it (at the origin no rounding blurs it)
