@@ -133,3 +133,53 @@ def test_a_goal_closer_to_a_wall_than_the_clearance_is_reached_from_the_spots_ro
     lattice = Lattice(lambda p: full(p, p), STEP, (-1.5, -2.0), (1.5, 2.0))
     route = lattice.route((-0.5, 0.8), goal, clear)
     assert route is not None and route[-1] == goal
+
+
+def test_the_box_s_edge_spots_count() -> None:
+    """Catches a box that leaves out its own edge: a box one spot high (lo y = hi y = 0) or one
+    spot wide still holds that row or column, and a route runs along it."""
+    clear = _clear_fn([])
+    row = Lattice(lambda p: clear(p, p), 0.1, (-1.0, 0.0), (1.0, 0.0))
+    assert row.route((-1.0, 0.0), (1.0, 0.0), lambda p, q: math.dist(p, q) < 0.25) is not None
+    column = Lattice(lambda p: clear(p, p), 0.1, (0.0, -1.0), (0.0, 1.0))
+    assert column.route((0.0, -1.0), (0.0, 1.0), lambda p, q: math.dist(p, q) < 0.25) is not None
+
+
+def test_the_route_takes_the_nearer_of_two_slits() -> None:
+    """Catches a search that does not add up distances (Dijkstra with a wrong sign): with a slit
+    level with start and goal and another 1.5 m below, the route goes through the first, about
+    2 m long, not round by the second (over 3.5 m). Legs are short looks so the route keeps the
+    lattice's shape."""
+    gap = 2 * CLEARANCE + 3 * STEP
+    walls = [
+        ((0.0, gap / 2), (0.0, 3.0)),
+        ((0.0, -1.5 + gap / 2), (0.0, -gap / 2)),
+        ((0.0, -3.0), (0.0, -1.5 - gap / 2)),
+    ]
+    clear = _clear_fn(walls)
+
+    def short(p: Point, q: Point) -> bool:
+        return math.dist(p, q) <= 2.5 * STEP and clear(p, q)
+
+    route = _lattice(walls).route((-1.0, 0.0), (1.0, 0.0), short)
+    assert route is not None
+    length = sum(math.dist(p, q) for p, q in itertools.pairwise([(-1.0, 0.0), *route]))
+    assert length < 2.2
+
+
+def test_each_spot_is_joined_to_its_eight_neighbours() -> None:
+    """Catches a lattice missing a direction (a step table without -1 in x): where a leg may only
+    be shorter than half a step (start and goal join their own spot alone), the spot at the
+    origin reaches each of its eight neighbours, in a box two spots wide on either side of it
+    (so that no detour through a third column exists)."""
+    step = 0.1
+
+    def own(p: Point, q: Point) -> bool:
+        return math.dist(p, q) < 0.5 * step
+
+    for side in (-1, 1):
+        box = Lattice(lambda p: True, step, (min(0, side) * step, -step), (max(0, side) * step, step))
+        for dy in (-1, 0, 1):
+            for dx in (0, side):
+                if (dx, dy) != (0, 0):
+                    assert box.route((0.0, 0.0), (dx * step, dy * step), own) is not None, (dx, dy)
