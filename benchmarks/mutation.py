@@ -357,6 +357,14 @@ def main() -> int:
     print(_row("**all**", total))
     below = [m for m in modules if by_mod[m] and _score(by_mod[m]) < 0.9]
     print(f"\nModules under 90 %: {len(below)} of {len(modules)}")
+    if not a.only and not a.key:  # an entry whose line moved names no mutant any more
+        drawn = {v.mutant.key for v in verdicts}
+        stale = sorted(k for k in equivalent if k not in drawn)
+        if stale:
+            print(
+                f"{len(stale)} entries of {EQUIVALENT.name} name no mutant of this sample: "
+                + "; ".join(stale)
+            )
     absent = sum(1 for v in verdicts if v.status == "not in log")
     if absent:
         print(f"{absent} mutants of this sample are not in {a.from_log} (not judged; use --recheck)")
