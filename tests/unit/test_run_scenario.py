@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from swarmphys.phases.episode import Hooks
@@ -75,3 +76,12 @@ def test_the_default_run_is_the_incremental_one() -> None:
     scn = _room()
     assert _figures(run_scenario(scn).metrics) == _figures(run_scenario(scn, incremental=True).metrics)
     assert run_scenario(scn, incremental=False).metrics["hop_recomputes"] > 0
+
+
+def test_the_free_area_is_written_to_four_decimals() -> None:
+    """Catches the state file's free_area at another precision: a room 10 x 8 with a triangular
+    pillar of area 1/3 (legs 1 and 2/3) has 80 - 1/3 = 79.666666... m^2 free, written 79.6667."""
+    scn = _room()
+    pillar = ((2.0, 2.0), (3.0, 2.0), (2.0, 2.0 + 2.0 / 3.0))
+    m = run_scenario(validate(replace(scn, obstacles=(pillar,)))).metrics
+    assert m["free_area"] == 79.6667
