@@ -106,6 +106,19 @@ def test_links_left_and_connectivity_recounted_from_the_final_poses(room) -> Non
     assert e["connected"] == nx.is_connected(g)
 
 
+def test_a_car_that_ends_out_of_the_leader_s_sight_lost_its_link(room) -> None:
+    """Catches a link_lost that is never set: the hexagon's far corner is 2 d_0 = 5.3 from the
+    leader, beyond r_v = 5, so the car there ends out of sight of the leader and must say it
+    lost its link; a car that never left sight (within r_v at both ends) may not."""
+    result, _ = room
+    (e,) = result.dispatch["events"]
+    rv = result.scenario.robot.visibility
+    leader = e["final"][str(e["leader"])][:2]
+    far = [c for c in e["link_lost"] if math.dist(e["final"][c][:2], leader) >= rv]
+    assert far, "the hexagon's far corner lies beyond r_v"
+    assert all(e["link_lost"][c] for c in far)
+
+
 def test_state_robots_stay_the_network_at_the_end_of_coverage(room) -> None:
     result, state = room
     (e,) = state["dispatch"]["events"]

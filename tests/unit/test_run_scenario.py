@@ -85,3 +85,22 @@ def test_the_free_area_is_written_to_four_decimals() -> None:
     pillar = ((2.0, 2.0), (3.0, 2.0), (2.0, 2.0 + 2.0 / 3.0))
     m = run_scenario(validate(replace(scn, obstacles=(pillar,)))).metrics
     assert m["free_area"] == 79.6667
+
+
+def test_a_stop_during_the_dispatch_counts_as_a_stop() -> None:
+    """Catches a `stopped` that looks only at coverage: a stop asked once the dispatch phase
+    shows its first frame ends the run there, with dispatch.stopped set and `stopped` true,
+    though coverage itself completed."""
+    scn = _room(events=(EventSpec((8.0, 6.0)),))
+    dispatching: list[bool] = []
+
+    def frame(s: Any) -> None:
+        if s.dispatch is not None:
+            dispatching.append(True)
+
+    result = run_scenario(
+        scn, on_snapshot=frame, every=1, hooks=Hooks(stop=lambda: STOPPED if dispatching else None)
+    )
+    assert result.metrics["complete"] and result.stop_reason is None
+    assert result.dispatch is not None and result.dispatch["stopped"] == STOPPED
+    assert result.stopped
