@@ -104,3 +104,17 @@ def test_a_stop_during_the_dispatch_counts_as_a_stop() -> None:
     assert result.metrics["complete"] and result.stop_reason is None
     assert result.dispatch is not None and result.dispatch["stopped"] == STOPPED
     assert result.stopped
+
+
+def test_the_drive_shows_a_frame_every_so_many_physics_steps_to_its_end() -> None:
+    """Catches driving frames that stop after the first few steps: a drive of T seconds shown
+    every 4 physics steps of 1/30 s gives about 30 T / 4 frames captioned "driving", the last
+    one near the drive's end."""
+    scn = _room(events=(EventSpec((8.0, 6.0)),))
+    captions: list[str] = []
+    result = run_scenario(scn, on_snapshot=lambda s: captions.append(s.caption), every=4)
+    (e,) = result.dispatch["events"]
+    driving = [c for c in captions if "driving" in c]
+    expected = e["time_s"] * 30.0 / 4.0
+    assert expected > 10  # a drive long enough to tell
+    assert abs(len(driving) - expected) <= 2
