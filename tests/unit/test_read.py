@@ -83,3 +83,14 @@ def test_a_sixteen_bit_image_brighter_than_255_is_read_on_the_16_bit_scale(tmp_p
     # a brightest value of 255 is an 8-bit image in 16 bits: 255 is white, free
     Image.fromarray(np.array([[0, 255], [255, 0]], dtype=np.uint16)).save(tmp_path / "deep.png")
     assert np.array_equal(read_map(yaml_for(tmp_path, "deep.png")).free, [[False, True], [True, False]])
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16])
+def test_an_image_one_pixel_high_is_refused_in_8_and_16_bits(tmp_path: Path, dtype: type) -> None:
+    """Catches the size check skipped for 16-bit images (their branch returned early): a 3 x 1
+    image is too small to be a map in either depth, with the one message naming the file."""
+    from swarmphys.scenario.values import ScenarioError
+
+    Image.fromarray(np.array([[0, 200, 0]], dtype=dtype)).save(tmp_path / "thin.png")
+    with pytest.raises(ScenarioError, match=r"3 x 1 pixels, too small"):
+        read_map(yaml_for(tmp_path, "thin.png"))

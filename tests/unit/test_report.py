@@ -47,12 +47,18 @@ def test_the_narrowest_passage_is_printed_with_where_and_its_width_on_the_map() 
     )
 
 
-def test_a_narrowest_passage_known_on_one_side_only_prints_none() -> None:
+def test_a_narrowest_passage_known_on_one_side_only_prints_that_side() -> None:
     """Catches the report crashing (formatting None as a width) when only the polygon's or only
-    the map's narrowest passage is known."""
-    none = "narrowest passage kept: none (no passage narrows the floor)"
-    assert line(replace(REPORT, narrowest_map=None), "narrowest") == none
-    assert line(replace(REPORT, narrowest=None, narrowest_at=None), "narrowest") == none
+    the map's narrowest passage is known, or saying "none" when one of them was found."""
+    assert line(replace(REPORT, narrowest_map=None), "narrowest") == (
+        "narrowest passage kept: 0.30 m at (1.00, 2.00)"
+    )
+    assert line(replace(REPORT, narrowest=None, narrowest_at=None), "narrowest") == (
+        "narrowest passage kept: on the map's cells 0.35 m"
+    )
+    assert line(replace(REPORT, narrowest=None, narrowest_at=None, narrowest_map=None), "narrowest") == (
+        "narrowest passage kept: none (no passage narrows the floor)"
+    )
 
 
 def test_despeckling_asked_for_is_reported_even_when_it_frees_nothing() -> None:

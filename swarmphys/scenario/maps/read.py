@@ -162,13 +162,13 @@ def _pixels(file: str, image: Path, mode: str) -> np.ndarray:
                 im = im.convert("RGBA" if "transparency" in im.info else "RGB")
             elif im.mode == "1":
                 im = im.convert("L")
-            elif im.mode in ("I;16", "I;16B", "I"):  # 16-bit PGM: scale to 8 bits as map_server's 0-255
+            if im.mode in ("I;16", "I;16B", "I"):  # 16-bit PGM: scale to 8 bits as map_server's 0-255
                 arr16 = np.asarray(im, dtype=float)
-                top = 65535.0 if arr16.max() > 255 else 255.0
-                return (arr16 * 255.0 / top)[:, :, None]
-            if im.mode not in ("L", "LA", "RGB", "RGBA"):
+                arr = arr16 * 255.0 / (65535.0 if arr16.max() > 255 else 255.0)
+            elif im.mode in ("L", "LA", "RGB", "RGBA"):
+                arr = np.asarray(im, dtype=float)
+            else:
                 raise ScenarioError(file, "image", f"{image}: unsupported pixel format {im.mode}")
-            arr = np.asarray(im, dtype=float)
     except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as exc:
         raise ScenarioError(file, "image", f"{image}: not a readable PGM/PNG image ({exc})") from None
     arr = arr.reshape(arr.shape[0], arr.shape[1], -1)

@@ -46,11 +46,11 @@ class MapReport:
     def lines(self) -> list[str]:
         """The report as printed by `swarmphys import-map`."""
         where = f" at ({self.narrowest_at[0]:.2f}, {self.narrowest_at[1]:.2f})" if self.narrowest_at else ""
-        narrow = (
-            f"{self.narrowest:.2f} m{where} (on the map's cells {self.narrowest_map:.2f} m)"
-            if self.narrowest is not None and self.narrowest_map is not None
-            else "none (no passage narrows the floor)"
-        )
+        cells = f"on the map's cells {self.narrowest_map:.2f} m" if self.narrowest_map is not None else ""
+        if self.narrowest is not None:  # the floor's passage, with the map's when it is known
+            narrow = f"{self.narrowest:.2f} m{where}" + (f" ({cells})" if cells else "")
+        else:
+            narrow = cells or "none (no passage narrows the floor)"
         how = "farthest from any wall" if self.base_chosen else "given"
         corridor = f", corridor bound {self.bound_corridor}" if self.bound_corridor else ""
         return [
