@@ -135,12 +135,22 @@ def _line_tests(data_file: Path) -> dict[str, dict[int, set[str]]]:
     return out
 
 
+def _own_tests(path: str) -> list[str]:
+    """The test file named for a module (tests/unit/test_<name>.py; the package's __init__ is
+    `init`, a subpackage's its folder's name): it always judges the module's mutants, since a
+    test that checks import-time behaviour in a subprocess is invisible to the coverage map."""
+    p = Path(path)
+    name = p.stem if p.stem != "__init__" else ("init" if p.parent.name == "swarmphys" else p.parent.name)
+    own = ROOT / "tests" / "unit" / f"test_{name}.py"
+    return [str(own.relative_to(ROOT))] if own.is_file() else []
+
+
 def _tests_for(m: Mutant, line_map: dict[str, dict[int, set[str]]]) -> set[str]:
     """The tests that run the mutant's lines; for a line run only at import (a constant, a
     default), the module's tests; for a module no test runs a line of (definitions only), the
     tests of the modules that import it."""
     lines = line_map.get(m.path, {})
-    ids: set[str] = set()
+    ids: set[str] = set(_own_tests(m.path))
     for k in range(m.line, m.end_line + 1):
         ids |= lines.get(k, set())
     if ids or m.line not in lines:  # tests that run it, or none at all (the line never runs)
