@@ -94,3 +94,12 @@ def test_an_image_one_pixel_high_is_refused_in_8_and_16_bits(tmp_path: Path, dty
     Image.fromarray(np.array([[0, 200, 0]], dtype=dtype)).save(tmp_path / "thin.png")
     with pytest.raises(ScenarioError, match=r"3 x 1 pixels, too small"):
         read_map(yaml_for(tmp_path, "thin.png"))
+
+
+def test_a_sixteen_bit_grey_is_scaled_to_the_8_bit_range_before_the_thresholds(tmp_path: Path) -> None:
+    """Catches a wrong 16-bit scale: 45875 of 65535 is 178.5 of 255, an occupancy of
+    1 - 45875 / 65535 = 0.30, between free_thresh 0.196 and occupied_thresh 0.65: unknown, so
+    not free; white (65535) is free and black (0) a wall."""
+    img = np.array([[45875, 65535], [0, 65535]], dtype=np.uint16)
+    Image.fromarray(img).save(tmp_path / "grey.png")
+    assert read_map(yaml_for(tmp_path, "grey.png")).free.tolist() == [[False, True], [False, True]]
