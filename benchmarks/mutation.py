@@ -205,7 +205,9 @@ def _judge(m: Mutant, tree: Path, line_map: dict[str, dict[int, set[str]]], slow
     src.write_bytes(m.apply(original))
     try:
         fast = [i for i in ids if not i.startswith("tests/runs/")]
-        slow = [i for i in ids if i.startswith("tests/runs/")]
+        # a whole run's file at once: its module-scoped fixture (the run) is credited in the map
+        # to the first test that uses it, though every test of the file checks its result
+        slow = sorted({i.split("::")[0] for i in ids if i.startswith("tests/runs/")})
         status, by = ("survived", "")
         if fast:
             status, by = _run(tree, fast, 600.0)
