@@ -99,3 +99,44 @@ def test_a_car_without_a_route_looks_up_to_4_r_beyond_the_polygon() -> None:
     far = _retarget(_reachable_beyond(RHO + 4.5 * R))
     assert 7 not in far.targets and 7 not in far.routes
     assert "no route keeping 0.4 m from every wall" in far.stays[7]
+
+
+# A car parked by coverage in an alcove of the west wall whose mouth (0.5 m) is narrower than a
+# car's clearance band (2 x 2 R = 0.8 m) and wider than its body (0.4 m): it has no way out.
+ALCOVE = (
+    ((0.0, 3.35), (1.3, 3.35), (1.3, 3.5), (0.0, 3.5)),  # north lip
+    ((0.0, 2.5), (1.3, 2.5), (1.3, 2.65), (0.0, 2.65)),  # south lip
+    ((1.3, 3.25), (1.45, 3.25), (1.45, 3.5), (1.3, 3.5)),  # north tab of the mouth
+    ((1.3, 2.5), (1.45, 2.5), (1.45, 2.75), (1.3, 2.75)),  # south tab of the mouth
+)
+
+
+def test_a_car_walled_in_an_alcove_stays_and_says_why_instead_of_driving_at_the_wall() -> None:
+    """Catches the retargeting of cars with no route skipped (`if not plan.direct` turned
+    round): car 2 stands in an alcove it cannot leave keeping 2 R from the walls, so the plan
+    keeps it where it is with the reason, and no car of the plan drives straight at its corner;
+    car 3, in the open, gets a route to its corner."""
+    from swarmphys.algorithms.detection import EventReading
+    from swarmphys.algorithms.localisation import Localisation, Pose
+    from swarmphys.bodies.disc import DiscRobot
+
+    scn = validate(
+        Scenario(
+            "alcove",
+            ((0.0, 0.0), (SIDE, 0.0), (SIDE, SIDE), (0.0, SIDE)),
+            ((5.0, 5.0),),
+            RobotSpec(R, RV),
+            obstacles=ALCOVE,
+        )
+    )
+    world = World(scn.walls(), R)
+    at = {1: (3.0, 3.0), 2: (0.8, 3.0), 3: (4.0, 3.0)}  # the leader, the walled-in car, a free car
+    for rid, p in at.items():
+        world.add_robot(rid, *DiscRobot(R).build(p, 0.0))
+    leader = Pose(*at[1], 0.0)  # leader frame: the world moved by (-3, -3)
+    loc = Localisation(1, (-1.0, 0.0), {r: Pose(x - 3.0, y - 3.0, 0.0) for r, (x, y) in at.items()}, {})
+    readings = {r: EventReading(r, 1.0, None, {}) for r in at}
+    plan = RoutePlanner(world, scn).plan(loc, readings, [1, 2, 3], [2, 3], leader, 1.0, False)
+    assert plan.direct == set()
+    assert 2 not in plan.targets and "no route keeping 0.4 m" in plan.stays[2]
+    assert 3 in plan.targets and plan.routes[3][-1] == plan.targets[3]
