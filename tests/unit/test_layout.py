@@ -148,3 +148,11 @@ def test_readme_map_of_the_code_matches_the_tree() -> None:
     assert named <= folders | {str(p.relative_to(PKG)) for p in PKG.rglob("*") if p.is_dir()}, (
         f"the README's map names folders that do not exist: {sorted(named - folders)}"
     )
+
+
+def test_no_two_test_files_share_a_name() -> None:
+    """Catches a test file named like one in another test folder: the folders are not packages,
+    so pytest imports both as one module and refuses the second ("import file mismatch"), an
+    error that shows only when the whole suite runs."""
+    names = [p.name for p in (ROOT / "tests").rglob("test_*.py")]
+    assert sorted(n for n in set(names) if names.count(n) > 1) == []
