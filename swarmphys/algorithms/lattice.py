@@ -19,7 +19,7 @@ import itertools
 import math
 from collections.abc import Callable
 
-__all__ = ["Lattice"]
+__all__ = ["Lattice", "pull_tight"]
 
 Point = tuple[float, float]
 Node = tuple[int, int]
@@ -103,12 +103,18 @@ class Lattice:
         while n is not None:
             chain.append(self.point(n))
             n = reached[n][1]
-        pts = [start, *reversed(chain)]
-        out, i = [], 0
-        while i < len(pts) - 1:  # from each waypoint, jump to the farthest later one in clear sight
-            look = first if i == 0 else clear
-            far = min(len(pts) - 1, i + _PULL)
-            j = next(j for j in range(far, i, -1) if j == i + 1 or look(pts[i], pts[j]))
-            out.append(pts[j])
-            i = j
-        return out
+        return pull_tight([start, *reversed(chain)], clear, first, _PULL)
+
+
+def pull_tight(pts: list[Point], clear: Clear, first: Clear, reach: int | None = None) -> list[Point]:
+    """The chain pts (start first) pulled tight: from each waypoint, a jump to the farthest later
+    one (at most `reach` on) with a clear leg, `first` judging the legs that leave the start.
+    Returns the waypoints after the start."""
+    out, i = [], 0
+    while i < len(pts) - 1:
+        look = first if i == 0 else clear
+        far = len(pts) - 1 if reach is None else min(len(pts) - 1, i + reach)
+        j = next(j for j in range(far, i, -1) if j == i + 1 or look(pts[i], pts[j]))
+        out.append(pts[j])
+        i = j
+    return out

@@ -15,7 +15,7 @@ from collections.abc import Callable, Sequence
 
 import networkx as nx
 
-from swarmphys.algorithms.lattice import Lattice
+from swarmphys.algorithms.lattice import Lattice, pull_tight
 
 __all__ = ["Roadmap", "link_midpoints"]
 
@@ -76,17 +76,7 @@ class Roadmap:
         except nx.NetworkXNoPath:
             return None if self.lattice is None else self.lattice.route(start, goal, self.clear, first)
         pts = [start] + [self.points[n] for n in chain[1:-1] if isinstance(n, int)] + [goal]
-        return self._pull_tight(pts, first)
-
-    def _pull_tight(self, pts: list[Point], first: Clear) -> list[Point]:
-        """From each waypoint, jump to the farthest later one with a clear leg."""
-        out, i = [], 0
-        while i < len(pts) - 1:
-            clear = first if i == 0 else self.clear
-            j = next(j for j in range(len(pts) - 1, i, -1) if j == i + 1 or clear(pts[i], pts[j]))
-            out.append(pts[j])
-            i = j
-        return out
+        return pull_tight(pts, self.clear, first)
 
     @staticmethod
     def length(start: Point, route: Sequence[Point]) -> float:

@@ -291,15 +291,16 @@ def cover(
         footprints=footprints,
         hooks=hooks,
     )
+    stop_reason = None
     try:
         complete, reason = phase.run(progress, max_cycles, t_start)
         phase.finish(complete)
     except StopRequested as stop:  # the live window's q or Ctrl-C: outputs written as for any end
         phase.episode.recall_in_flight()
-        reason = str(stop) or STOPPED
-        result = assess(phase, False, reason, time.perf_counter() - t_start)
-        return replace(result, stop_reason=reason), phase.episode
-    return assess(phase, complete, reason, time.perf_counter() - t_start), phase.episode
+        complete, reason = False, str(stop) or STOPPED
+        stop_reason = reason
+    result = assess(phase, complete, reason, time.perf_counter() - t_start)
+    return replace(result, stop_reason=stop_reason), phase.episode
 
 
 def _linked_to_a_base(g: nx.Graph[int], bases: set[int]) -> bool:

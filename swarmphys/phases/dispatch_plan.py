@@ -28,6 +28,7 @@ from swarmphys.world.physics import World
 __all__ = ["Plan", "RoutePlanner", "to_world"]
 
 Point = tuple[float, float]
+Clear = Callable[[Point, Point], bool]
 
 _WIDER = 4  # circles of radius d_0 + R, ..., d_0 + 4 R searched when the polygon's has no room
 _STEP = 0.4  # the lattice of standing spots, in robot radii: finer than a gap's clearance band
@@ -86,11 +87,7 @@ class RoutePlanner:
             targets = {r: nominal[order[r]] for r in cars}
             return Plan(targets, {}, {r: [targets[r]] for r in cars}, set(cars))
 
-        def clear(a: Point, b: Point) -> bool:
-            return self.world.path_clear(
-                to_world(frame, a), to_world(frame, b), self.clearance, ignore=ignore
-            )
-
+        clear = self._look(frame, self.clearance, ignore)
         standing = {r: (p.x, p.y) for r, p in loc.poses.items() if r not in ignore}
         links = [(a, b) for a in standing for b in readings[a].bearings if b in standing and a < b]
         self._waypoints, self._frame = link_midpoints(standing, links), frame
@@ -189,24 +186,21 @@ class RoutePlanner:
         mine = self._room(rid, moving | {rid})
         theirs = self.clearance if into is None else self._room(into, moving | {into})
 
-        def look(radius: float) -> Callable[[Point, Point], bool]:
+        def look(radius: float) -> Clear:
+            plain, tight = self._look(frame, radius, moving), self._look(frame, min(radius, theirs), moving)
+
             def clear(a: Point, b: Point) -> bool:
-                r = min(radius, theirs) if goal in (a, b) else radius
-                return self.world.path_clear(to_world(frame, a), to_world(frame, b), r, ignore=moving)
+                return tight(a, b) if goal in (a, b) else plain(a, b)
 
             return clear
 
-        def full(a: Point, b: Point) -> bool:
-            return self.world.path_clear(
-                to_world(frame, a), to_world(frame, b), self.clearance, ignore=moving
-            )
-
+        full = self._look(frame, self.clearance, moving)
         roadmap = Roadmap(
             self._waypoints, look(self.clearance), self.scn.robot.visibility, self._lattice(full)
         )
         return roadmap.route(start, goal, look(mine))
 
-    def _lattice(self, clear: Callable[[Point, Point], bool]) -> Lattice:
+    def _lattice(self, clear: Clear) -> Lattice:
         """The standing spots of the event's box, with the same look as the legs."""
         return Lattice(lambda p: clear(p, p), _STEP * self.radius, *self._box)
 
@@ -216,9 +210,13 @@ class RoutePlanner:
         room = self.world.gap(rid, self.world.position(rid), self.clearance, ignore - {rid}) + self.radius
         return min(self.clearance, 0.999 * room)
 
-    def _leaving(self, rid: int, frame: Pose, ignore: frozenset[int]) -> Callable[[Point, Point], bool]:
+    def _leaving(self, rid: int, frame: Pose, ignore: frozenset[int]) -> Clear:
         """The look along a leg that leaves where car rid stands, with the room it has there."""
-        radius = self._room(rid, ignore)
+        return self._look(frame, self._room(rid, ignore), ignore)
+
+    def _look(self, frame: Pose, radius: float, ignore: frozenset[int]) -> Clear:
+        """The look along a leg of the leader's frame: whether a disc of `radius` slides from a
+        to b (a == b: stands at a) past every wall and every robot not in `ignore`."""
 
         def clear(a: Point, b: Point) -> bool:
             return self.world.path_clear(to_world(frame, a), to_world(frame, b), radius, ignore=ignore)
