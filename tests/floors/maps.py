@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["ARENA_EVENTS", "ARENA_PILLARS", "pillared_arena", "write_grid", "yard"]
+__all__ = ["ARENA_EVENTS", "ARENA_PILLARS", "pillared_arena", "small_room", "write_grid", "yard"]
 
 FREE, OCCUPIED = 254, 0
 # The arena: 5 x 5 m, nine round pillars 0.3 m across on a 0.8 m pitch (gaps of 0.5 m, 2.4
@@ -48,6 +48,16 @@ def write_grid(folder: Path, name: str, grey: np.ndarray, resolution: float) -> 
     path = folder / f"{name}.yaml"
     path.write_text(text)
     return path
+
+
+def small_room(folder: Path, pillar: bool = False) -> Path:
+    """A 3 x 2 m room of 0.1 m cells with 1-cell walls (with `pillar`, a 0.4 x 0.4 m pillar in
+    it); its map YAML."""
+    grey = np.full((20, 30), OCCUPIED, dtype=np.uint8)
+    grey[1:19, 1:29] = FREE
+    if pillar:
+        grey[8:12, 12:16] = OCCUPIED
+    return write_grid(folder, "room", grey, 0.1)
 
 
 def _room(size: float, resolution: float, wall: int = 2) -> np.ndarray:

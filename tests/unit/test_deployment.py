@@ -7,7 +7,7 @@ import math
 import os
 
 from swarmphys.phases.coverage import CoveragePhase
-from swarmphys.scenario.spec import RobotSpec, Scenario, validate
+from tests.floors.builders import corridor
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
@@ -18,22 +18,10 @@ BEYOND = 1.05 * RV  # how far past the rest of the network the cut-off robot is 
 STOPS_BEYOND = 0.85 * RV
 
 
-def _corridor() -> Scenario:
-    """A 30 x 1 corridor, R = 0.1, base station at its west end."""
-    return validate(
-        Scenario(
-            name="corridor",
-            boundary=((0.0, 0.0), (30.0, 0.0), (30.0, 1.0), (0.0, 1.0)),
-            base_stations=((0.5, 0.5),),
-            robot=RobotSpec(0.1, RV),
-        )
-    )
-
-
 def test_a_cut_off_robot_stops_as_soon_as_it_sees_the_network() -> None:
     """Catches a way back that leaves out its first way points: the robot must drive a tenth of
     r_v at a time and stop at the first that brings its neighbour into sight, not well inside."""
-    phase = CoveragePhase(_corridor(), incremental=True, live_coverage=False)
+    phase = CoveragePhase(corridor(1.0, 30.0, 0.1, RV), incremental=True, live_coverage=False)
     phase.run(None, max_cycles=40)  # a few robots down the corridor
     ep = phase.episode
     slot = max((s for s in ep.robot_at if s not in ep.bases), key=lambda s: ep.slot_pos[s][0])

@@ -7,27 +7,16 @@ import math
 import os
 
 from swarmphys.phases.coverage import CoveragePhase
-from swarmphys.scenario.spec import RobotSpec, Scenario, validate
+from tests.floors.builders import corridor
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-
-
-def _corridor() -> Scenario:
-    return validate(
-        Scenario(
-            name="corridor",
-            boundary=((0.0, 0.0), (30.0, 0.0), (30.0, 1.0), (0.0, 1.0)),
-            base_stations=((0.5, 0.5),),
-            robot=RobotSpec(0.1, 2.0),
-        )
-    )
 
 
 def test_a_robot_a_step_beyond_sight_rejoins_the_network() -> None:
     """Catches the run that ends "network split" when one robot stands just beyond r_v of the
     rest (a push left its link a hair too long): the rejoin step must drive it back into sight,
     and its slot must get a hop label again."""
-    phase = CoveragePhase(_corridor(), incremental=True, live_coverage=False)
+    phase = CoveragePhase(corridor(1.0, 30.0, 0.1, 2.0), incremental=True, live_coverage=False)
     phase.run(None, max_cycles=40)  # a few robots down the corridor
     ep, planner = phase.episode, phase.planner
     slot = max((s for s in ep.robot_at if s not in ep.bases), key=lambda s: ep.slot_pos[s][0])
