@@ -20,7 +20,7 @@ from shapely.geometry.base import BaseGeometry
 from shapely.geometry.polygon import orient
 from shapely.ops import unary_union
 
-from swarmphys.scenario.spec import CoverageParams, Point, RobotSpec, Scenario, validate
+from swarmphys.scenario.spec import CoverageParams, EventSpec, Point, RobotSpec, Scenario, validate
 
 # A 10 x 8 room with one base station, as a scenario file: the sweeps' tests run it many times.
 TINY_TOML = """name = "tiny"
@@ -44,6 +44,31 @@ __all__ = [
 
 _FURNISHED = 801  # RNG stream ids of the random floors
 _SPIKES = 802
+
+
+def room(
+    width: float = 10.0,
+    height: float = 8.0,
+    bases: Sequence[Point] = ((5.0, 4.0),),
+    radius: float = 0.1,
+    visibility: float = 3.0,
+    events: Sequence[EventSpec] = (),
+    name: str = "room",
+    **coverage: Any,
+) -> Scenario:
+    """A validated empty room `width` x `height` with its base stations (by default 10 x 8,
+    R = 0.1, r_v = 3, one base at the centre: a run of some tenths of a second)."""
+    return validate(
+        Scenario(
+            name=name,
+            description="",
+            boundary=((0.0, 0.0), (width, 0.0), (width, height), (0.0, height)),
+            base_stations=tuple(bases),
+            robot=RobotSpec(radius, visibility),
+            events=tuple(events),
+            coverage=CoverageParams(**coverage),
+        )
+    )
 
 
 def _scenario(

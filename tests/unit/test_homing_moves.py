@@ -9,7 +9,7 @@ import pytest
 
 from swarmphys import load_scenario, run_coverage
 from swarmphys.phases.coverage import CoveragePhase
-from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
+from tests.floors.builders import room
 
 Point = tuple[float, float]
 R_V = 2.5
@@ -21,17 +21,7 @@ RECONNECTED_GAP = R_V - 0.05 * 0.97 * R_V
 
 def _hall() -> CoveragePhase:
     """A 20 x 6 hall under the homing motion, its base robot at (1, 3), nothing deployed yet."""
-    scn = validate(
-        Scenario(
-            name="hall",
-            description="",
-            boundary=((0.0, 0.0), (20.0, 0.0), (20.0, 6.0), (0.0, 6.0)),
-            base_stations=((1.0, 3.0),),
-            robot=RobotSpec(0.05, R_V),
-            coverage=CoverageParams(motion="homing"),
-        )
-    )
-    return CoveragePhase(scn)
+    return CoveragePhase(room(20.0, 6.0, ((1.0, 3.0),), 0.05, R_V, name="hall", motion="homing"))
 
 
 def _place(sim: CoveragePhase, p: Point) -> tuple[int, int]:

@@ -6,7 +6,7 @@ import math
 
 from swarmphys.algorithms.relax import relax_move, spread
 from swarmphys.phases.coverage import CoveragePhase
-from swarmphys.scenario.spec import RobotSpec, Scenario, validate
+from tests.floors.builders import room
 
 Point = tuple[float, float]
 R_V = 3.0
@@ -18,16 +18,7 @@ BEYOND = 2.9
 
 def _junction() -> CoveragePhase:
     """A 10 x 8 room with base stations at its two ends, covered, the junction not yet relaxed."""
-    scn = validate(
-        Scenario(
-            name="two-bases",
-            description="",
-            boundary=((0.0, 0.0), (WIDTH, 0.0), (WIDTH, HEIGHT), (0.0, HEIGHT)),
-            base_stations=((1.0, 4.0), (9.0, 4.0)),
-            robot=RobotSpec(0.1, R_V),
-        )
-    )
-    sim = CoveragePhase(scn)
+    sim = CoveragePhase(room(WIDTH, HEIGHT, ((1.0, 4.0), (9.0, 4.0)), visibility=R_V, name="two-bases"))
     assert sim.run() == (True, "")
     return sim
 

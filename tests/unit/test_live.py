@@ -8,7 +8,8 @@ import pytest
 
 from swarmphys.phases.coverage import CoveragePhase
 from swarmphys.phases.live import LiveCoverage
-from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
+from swarmphys.scenario.spec import Scenario
+from tests.floors.builders import room
 
 # A 10 x 8 room, one base station in the middle, r_v = 3: the base robot's disc of vision lies
 # wholly inside the room (3 m from the wall at most 4 m away), so alone it sees
@@ -21,16 +22,7 @@ GRID_SLACK = 0.02
 
 
 def _room() -> Scenario:
-    return validate(
-        Scenario(
-            name="room",
-            description="",
-            boundary=((0.0, 0.0), (10.0, 0.0), (10.0, 8.0), (0.0, 8.0)),
-            base_stations=((5.0, 4.0),),
-            robot=RobotSpec(0.1, VISIBILITY),
-            coverage=CoverageParams(p_rim=0.0),
-        )
-    )
+    return room(visibility=VISIBILITY, p_rim=0.0)
 
 
 def _interior_slot(phase: CoveragePhase) -> int:

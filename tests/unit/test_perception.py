@@ -4,7 +4,7 @@ Timers, reported in the state file)."""
 from __future__ import annotations
 
 from swarmphys.phases.run import run_scenario
-from swarmphys.scenario.spec import RobotSpec, Scenario, validate
+from tests.floors.builders import room
 
 # wall_time_s is rounded to 1 ms, the three parts to 0.1 ms
 ROUNDING = 0.001
@@ -15,15 +15,7 @@ def test_no_part_of_a_runs_time_is_negative_or_longer_than_the_run() -> None:
     """Catches a timer that does not start at 0 s, that subtracts the time it measures, or that
     adds a clock reading instead of a difference of two: each part of the state file's time split
     must lie between 0 and the run's wall-clock time."""
-    scn = validate(
-        Scenario(
-            name="room",
-            description="",
-            boundary=((0.0, 0.0), (10.0, 0.0), (10.0, 8.0), (0.0, 8.0)),
-            base_stations=((5.0, 4.0),),
-            robot=RobotSpec(0.1, 3.0),
-        )
-    )
+    scn = room()
     m = run_scenario(scn, max_cycles=4).metrics  # a few cycles: a run of some hundredths of a second
     assert m["placement_rounds"] > 0  # robots were placed: every part had work to time
     for part in PARTS:

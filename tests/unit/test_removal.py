@@ -8,7 +8,7 @@ import numpy as np
 
 from swarmphys import load_scenario
 from swarmphys.phases.coverage import CoveragePhase
-from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validate
+from tests.floors.builders import room
 
 
 def test_a_redundant_robot_cut_off_from_every_base_station_does_not_leave() -> None:
@@ -45,17 +45,7 @@ def test_a_removal_says_a_robot_left_only_when_one_did() -> None:
     of remove_redundant returns True exactly when the count of removed robots went up by one.
     (In this run, with failures, a robot that failed leaves a useless neighbour whose going
     would open a hole in the network's bearings: it is tried and stays.)"""
-    room = validate(
-        Scenario(
-            name="room",
-            description="",
-            boundary=((0.0, 0.0), (10.0, 0.0), (10.0, 8.0), (0.0, 8.0)),
-            base_stations=((5.0, 4.0),),
-            robot=RobotSpec(0.1, 3.0),
-            coverage=CoverageParams(p_failure=1 / 3, seed=3, p_rim=1.0),
-        )
-    )
-    sim = CoveragePhase(room)
+    sim = CoveragePhase(room(p_failure=1 / 3, seed=3, p_rim=1.0))
     removal = sim.removal
     calls: list[tuple[bool, bool, int]] = []  # (had candidates, returned, robots removed)
     remove = removal.remove_redundant
