@@ -105,9 +105,11 @@ def _coverage_map(tree: Path, jobs: int, with_runs: bool) -> Path:
     """Run the suite once under coverage, one context per test (its node id); the data file.
     The whole runs (tests/runs/, marked slow) only `with_runs`."""
     rc = tree / "covrc"
-    rc.write_text(
-        f"[run]\nsource = swarmphys\nparallel = true\npatch = subprocess\ndata_file = {tree / '.coverage'}\n"
-    )
+    # the data files go beside the copy, not into it: the suite fails a test that leaves a file
+    # in the repository's folders, and a subprocess's data file would be one
+    data = tree.parent / f"{tree.name}-coverage" / ".coverage"
+    data.parent.mkdir(exist_ok=True)
+    rc.write_text(f"[run]\nsource = swarmphys\nparallel = true\npatch = subprocess\ndata_file = {data}\n")
     (tree / "mutation_contexts.py").write_text(_CONTEXTS)
     cov = str(ROOT / ".venv" / "bin" / "coverage")
     args = ["-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "mutation_contexts", "--hypothesis-seed=0"]
@@ -117,7 +119,7 @@ def _coverage_map(tree: Path, jobs: int, with_runs: bool) -> Path:
     print(f"coverage map: the suite under coverage in {tree} ...", file=sys.stderr)
     subprocess.run([cov, "run", f"--rcfile={rc}", *args], cwd=tree, env=_env(tree))
     subprocess.run([cov, "combine", f"--rcfile={rc}", "-q"], cwd=tree, env=_env(tree), check=True)
-    return tree / ".coverage"
+    return data
 
 
 def _line_tests(data_file: Path) -> dict[str, dict[int, set[str]]]:
