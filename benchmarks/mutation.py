@@ -258,7 +258,8 @@ def _row(module: str, c: collections.Counter[str]) -> str:
     judged = c["killed"] + c["timeout"] + c["survived"] + c["unreached"]
     score = _score(c)
     cells = [c["killed"] + c["timeout"], c["survived"], c["unreached"], c["equivalent"]]
-    return f"| {module} | {judged + c['equivalent']} | " + " | ".join(map(str, cells)) + f" | {score:.0%} |"
+    pct = "100%" if score == 1.0 else f"{score:.1%}"  # 99.8 % is not rounded up to 100 %
+    return f"| {module} | {judged + c['equivalent']} | " + " | ".join(map(str, cells)) + f" | {pct} |"
 
 
 def main() -> int:
