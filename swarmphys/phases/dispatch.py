@@ -393,10 +393,15 @@ class Dispatcher:
                     if y in chain:
                         continue
                     ignore = moving | frozenset(chain[1:]) | {y}
-                    leg = self.planner.reroute(x, at, _xy(self._drives[y].est), ignore, into=y)
+                    # d stays where it is stuck until its new spot is free: every other car's
+                    # way goes round it
+                    others = ignore - {rid}
+                    leg = self.planner.reroute(
+                        x, at, _xy(self._drives[y].est), ignore if x == rid else others, into=y
+                    )
                     if leg is None or (x == rid and Roadmap.length(here, leg) >= math.dist(here, goal)):
                         continue  # y's spot is not on the way (for d: no nearer than its target)
-                    last = self.planner.reroute(y, _xy(self._drives[y].est), goal, ignore)
+                    last = self.planner.reroute(y, _xy(self._drives[y].est), goal, others)
                     if last is not None:
                         self._commit_trade([*chain, y], [*legs, leg, last])
                         return True
