@@ -16,6 +16,8 @@ from swarmphys.control.steering import Steering
 __all__ = ["keep_apart", "move_all"]
 
 Point = tuple[float, float]
+_COAST_STEPS = 32  # a mover in free flight is looked at again after at most this many steps
+_COAST_MARGIN = 0.1  # (R) the gap a free flight keeps in hand
 
 
 def move_all(
@@ -36,10 +38,14 @@ def move_all(
     arrived = {rid: False for rid in targets}
     progress = {rid: Progress(m.robot.radius) for rid in targets}
     budget = max((m.step_budget(w.position(r), t) for r, t in targets.items()), default=0)
-    for _ in range(budget):
+    wake = dict.fromkeys(targets, 0)  # the step at which each mover is next looked at
+    coasts = not avoid and not m.robot.fast
+    for k in range(budget):
         if not active:
             break
         for rid, tgt in list(active.items()):
+            if wake[rid] > k:
+                continue  # in free flight: its velocity holds and nothing is near
             p = w.position(rid)
             dist = math.dist(p, tgt)
             if dist <= m.tolerance or progress[rid].stalled(PUSH_STALL_STEPS):
@@ -51,7 +57,13 @@ def move_all(
             if avoid:
                 steering.command(rid, p, tgt, active)
             else:
-                w.set_velocity(rid, *m.robot.velocity_toward(p, tgt, w.dt))
+                v = m.robot.velocity_toward(p, tgt, w.dt)
+                free = free_steps(m, rid, p, dist, v) if coasts and rid not in releasing else 0
+                if free:  # nothing within reach: no swept query, and no look for `free` steps
+                    w.coast(rid, *v)
+                    wake[rid] = k + free
+                else:
+                    w.set_velocity(rid, *v)
             if rid in releasing and m.release(rid, p, releasing[rid]):
                 del releasing[rid]
         if active:
@@ -64,6 +76,21 @@ def move_all(
         m.release(rid, w.position(rid), releasing[rid])
     w.drain_touches()
     return arrived
+
+
+def free_steps(m: Mover, rid: int, p: Point, dist: float, v: Point) -> int:
+    """How many physics steps velocity v (toward a goal `dist` away) can hold unchanged with no
+    wall or body near enough to touch, even were every other mover to come straight at it at
+    full speed; 0 when that is not even one step. Never beyond the goal: until then the
+    per-step command would set the same velocity again, so the drive is the same."""
+    w, dt = m.world, m.world.dt
+    speed, full = math.hypot(*v), m.robot.max_speed(dt)
+    closing = (speed + full) * dt  # the most a gap can shrink in one step
+    last = speed < (1.0 - 1e-9) * full  # the last approach: it ends at the goal this step
+    wanted = 1 if last else min(int(dist / (speed * dt)), _COAST_STEPS)
+    margin = _COAST_MARGIN * m.robot.radius
+    free = int((w.gap(rid, p, wanted * closing + margin) - margin) / closing)
+    return max(0, min(free, wanted))
 
 
 def keep_apart(m: Mover, movers: list[int]) -> None:

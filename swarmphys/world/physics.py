@@ -143,6 +143,14 @@ class World:
         body.velocity = self._swept(rid, body, vx, vy)
         body.angular_velocity = 0.0  # wheeled robots do not spin from a bump
 
+    def coast(self, rid: int, vx: float, vy: float) -> None:
+        """Command a driven robot's velocity with no swept query, for a caller that made sure
+        nothing lies within reach of the steps it will hold (its gap): free flight."""
+        body = self._bodies[rid]
+        self._pressed.pop(rid, None)
+        body.velocity = (vx, vy)
+        body.angular_velocity = 0.0
+
     def pressed(self, rid: int) -> TouchEvent | None:
         """The sensor pressed against a body that cut the last velocity command, if any: a robot
         that already touches a wall and pushes on feels it without a new contact beginning."""
