@@ -49,11 +49,8 @@ def _shared() -> list[str]:
     return sorted(p.name for p in SHARED.iterdir() if p.is_dir()) if SHARED.is_dir() else []
 
 
-@pytest.mark.skipif(not SHARED.is_dir(), reason="the shared map collection is not here")
-@pytest.mark.parametrize("name", _shared())
-def test_no_robot_near_a_wall_cell_on_a_shared_real_map(name: str) -> None:
-    """Mistake caught: the same on maps the importer was never tuned on (raw SLAM maps, laser
-    fans, a 0.02 m grid)."""
+def _import_shared(name: str) -> tuple[Scenario, Path, float | None]:
+    """A shared map imported with the R, r_v and thresholds benchmarks/real_maps.py uses."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
     try:
         from real_maps import CHOICES, find_yaml
@@ -61,4 +58,43 @@ def test_no_robot_near_a_wall_cell_on_a_shared_real_map(name: str) -> None:
         sys.path.remove(str(ROOT / "benchmarks"))
     y = find_yaml(SHARED / name)
     made = import_map(y, name=name, **CHOICES.get(name, {}))
-    _check(made.scenario, y, CHOICES.get(name, {}).get("free_thresh"))
+    return made.scenario, y, CHOICES.get(name, {}).get("free_thresh")
+
+
+# The shared maps that are bundled (the same image and YAML) import to the bundled scenario
+# (`test_a_shared_map_that_is_bundled_imports_to_its_scenario`), so the run of the bundled map
+# checks them; the others run here.
+@pytest.mark.skipif(not SHARED.is_dir(), reason="the shared map collection is not here")
+@pytest.mark.parametrize("name", [n for n in _shared() if n not in BUNDLED_MAPS])
+def test_no_robot_near_a_wall_cell_on_a_shared_real_map(name: str) -> None:
+    """Mistake caught: the same on maps the importer was never tuned on (raw SLAM maps, laser
+    fans, a 0.02 m grid)."""
+    _check(*_import_shared(name))
+
+
+@pytest.mark.skipif(not SHARED.is_dir(), reason="the shared map collection is not here")
+@pytest.mark.parametrize("name", [n for n in _shared() if n in BUNDLED_MAPS])
+def test_a_shared_map_that_is_bundled_imports_to_its_scenario(name: str) -> None:
+    """Mistake caught: a bundled scenario that no longer is what its map imports to (a changed
+    importer, or maps/import.sh and the benchmark's choices apart), which would leave the shared
+    copy of the map unchecked by the bundled map's run: same floor, obstacles, robot and base."""
+    scn, yaml_path, shared_thresh = _import_shared(name)
+    bundled = load_scenario(name)
+    assert (scn.boundary, scn.base_stations, scn.robot) == (
+        bundled.boundary,
+        bundled.base_stations,
+        bundled.robot,
+    )
+    assert sorted(scn.obstacles) == sorted(bundled.obstacles)
+    path, thresh = BUNDLED_MAPS[name]
+    assert shared_thresh == thresh
+    for mine, theirs in (
+        (ROOT / path, yaml_path),
+        *zip(_images(ROOT / path), _images(yaml_path), strict=True),
+    ):
+        assert mine.read_bytes() == theirs.read_bytes(), (mine, theirs)
+
+
+def _images(yaml_path: Path) -> list[Path]:
+    """The image files beside a map's YAML."""
+    return sorted(p for p in yaml_path.parent.iterdir() if p.suffix in (".pgm", ".png"))
