@@ -25,9 +25,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from swarmphys.algorithms.expansion import ExpansionPlanner
-from swarmphys.algorithms.items import EdgeItem, Expansion, GapItem, Item, Outcome
+from swarmphys.algorithms.items import EdgeItem, Expansion, GapItem, Item, Outcome, zone
 from swarmphys.algorithms.open_items import Entry
-from swarmphys.algorithms.share import Share, Step
+from swarmphys.algorithms.share import Share, Step, beside
 from swarmphys.scenario.spec import RULES, SOURCE_PROTOCOLS, Rules, SourceProtocol
 
 __all__ = [
@@ -64,10 +64,12 @@ class CoveragePlanner(ExpansionPlanner):
         protocol: SourceProtocol | None = None,
         second_chances: bool = True,
         screen: bool = False,
+        second_chances_at_once: int = 1,
     ) -> None:
         super().__init__(
             rules, directions, seed, incremental, angle_tol, frontier_only, second_chances, screen
         )
+        self.second_chances_at_once = second_chances_at_once
         # Unset, the swarmphys rules share a step's work between base stations (`next_round`).
         protocol = protocol or ("share" if rules == "swarmphys" else "closest")
         if protocol not in SOURCE_PROTOCOLS:
@@ -83,7 +85,9 @@ class CoveragePlanner(ExpansionPlanner):
         base station, or `parallel` off, this is exactly `next_expansion`."""
         if not parallel or len(self.bases) < 2:
             exp = self.next_expansion()
-            return [] if exp is None else [exp]
+            if exp is None:
+                return []
+            return [exp, *self._more_second_chances([exp])] if exp.follow else [exp]
         self.cycle += 1
         if not self.incremental:
             self._full_recompute()
@@ -150,7 +154,41 @@ class CoveragePlanner(ExpansionPlanner):
             chosen += extra
         for item in held:
             self._push_later(item)
-        return chosen
+        return chosen + self._more_second_chances(chosen) if chosen else chosen
+
+    def _more_second_chances(self, chosen: list[Expansion]) -> list[Expansion]:
+        """With `second_chances_at_once` k (beyond the thesis): up to k per base station, the
+        waiting second chances nearest a base station first whose drives run apart from every
+        one of the step: no slot of one, nor a slot beside one, is a slot of another or beside
+        one (driver and kept slots; beside them, base stations aside). They run in the same
+        physics steps (`phases.second_chances`). Most place nothing (a wall follower goes on in
+        covered space and drives back); one that places a robot is pushed after the step's
+        drives, along its path or a detour, or retracted (`Deployment.routes`), like those of
+        several base stations."""
+        if self.second_chances_at_once < 2:
+            return []
+        busy = self._beside_zones(chosen)
+        out: list[Expansion] = []
+        held: list[Item] = []
+        while len(chosen) + len(out) < self.second_chances_at_once * len(self.bases):
+            exp = self._second_chance()
+            if exp is None:
+                break
+            mine = self._beside_zones([exp])
+            if mine & busy:
+                held.append(exp.item)
+                continue
+            busy |= mine
+            out.append(exp)
+        for item in held:
+            self._push_later(item)
+        return out
+
+    def _beside_zones(self, exps: list[Expansion]) -> set[int]:
+        """The slots the test drives of `exps` involve (a base station too: its drivers leave it)
+        and the slots beside them (base stations aside)."""
+        zones = [zone(e) for e in exps]
+        return {s for z in zones for s in z} | beside(self.b, self.bases, zones)
 
     def _share_later(self, chosen: list[Expansion], held: list[Item]) -> list[Expansion]:
         """The share protocol for second chances: each base station without one this step takes

@@ -45,6 +45,8 @@ _HELP = {
     "wall stopped, push movers round wall corners",
     "screen_second_chances": "(swarmphys rules) no second chance where the first drive met a wall "
     "head on that robots watch both ways",
+    "second_chances_at_once": "(swarmphys rules) second chances a step may run at once, their "
+    "drives apart (1: one per base station)",
     "source_protocol": "how base stations share a step: a base with no item of its own takes one "
     "too (share, the swarmphys rules' default) or deploys only items closest to it (closest, 8.1.5)",
     "motion": "how drives are realised: ideal (the goal's world point, driven to) or homing "

@@ -13,7 +13,8 @@ of them in `rules`.
 from __future__ import annotations
 
 import math
-from collections.abc import Collection, Mapping
+from collections.abc import Collection, Mapping, Sequence
+from dataclasses import dataclass
 
 from swarmphys.algorithms.placement import Drive
 from swarmphys.bodies.disc import DiscRobot
@@ -24,12 +25,24 @@ from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.control.routes import drive_route
 from swarmphys.control.rules import CONVEX_TURN, FOLLOW_BUDGET_FACTOR, GIVE_UP
 from swarmphys.control.straight import drive_straight
-from swarmphys.control.wall_follow import WallFollower
+from swarmphys.control.wall_follow import WallFollower, run_together
 from swarmphys.world.physics import World
 
-__all__ = ["CONVEX_TURN", "GIVE_UP", "Controller", "DriveResult", "DriveStatus"]
+__all__ = ["CONVEX_TURN", "GIVE_UP", "Controller", "DriveResult", "DriveStatus", "WallDrive"]
 
 Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class WallDrive:
+    """One wall-following drive of a batch (`Controller.wall_drives`): who, where to, the links
+    it came from, the base station it leaves (if any) and the hand it follows walls with."""
+
+    rid: int
+    target: Point
+    keep: list[Point]
+    release: Point | None
+    hand: int
 
 
 class Controller(Mover):
@@ -81,11 +94,37 @@ class Controller(Mover):
         it stops progressing. With hand +1 / -1 it follows a wall that stalls it (the bug
         algorithm of `wall_follow.WallFollower`) and gives up `give_up` (default GIVE_UP r_v)
         farther from its goal than where it stalled."""
+        follower, limit = self._follower(rid, target, keep, release, hand, max_steps, give_up, inert)
+        return follower.run(limit)
+
+    def wall_drives(self, drives: Sequence[WallDrive], inert: Collection[int] = ()) -> list[DriveResult]:
+        """Several wall-following drives (as `wall_drive`, hand != 0) in the same physics steps:
+        the second chances of one deployment step, chosen apart. Each driver holds no link for
+        another (it is on its way, not where the network stands)."""
+        drivers = {d.rid for d in drives}
+        made = [
+            self._follower(d.rid, d.target, d.keep, d.release, d.hand, None, None, {*inert, *drivers})
+            for d in drives
+        ]
+        return run_together(self, [f for f, _ in made], [n for _, n in made])
+
+    def _follower(
+        self,
+        rid: int,
+        target: Point,
+        keep: list[Point],
+        release: Point | None,
+        hand: int,
+        max_steps: int | None,
+        give_up: float | None,
+        inert: Collection[int],
+    ) -> tuple[WallFollower, int]:
+        """A wall follower for one drive, and its step budget."""
         start = self.world.position(rid)
         limit = max_steps or self.step_budget(start, target) * (FOLLOW_BUDGET_FACTOR if hand else 1)
         far = self.give_up if give_up is None else give_up
         follower = WallFollower(self, rid, target, keep, release=release, hand=hand, far=far, inert=inert)
-        return follower.run(limit)
+        return follower, limit
 
     def retrace(self, rid: int, path: tuple[Point, ...]) -> bool:
         """Drive back along a recorded path (odometry) to its first point, cutting straight to
@@ -101,6 +140,23 @@ class Controller(Mover):
             ):
                 return False
         return True
+
+    def retrace_all(self, paths: Mapping[int, tuple[Point, ...]]) -> dict[int, bool]:
+        """`retrace` for several robots at once (each drives its next way point in the same
+        physics steps as the others); which got back to their path's first point."""
+        w = self.world
+        at = {rid: len(path) - 1 for rid, path in paths.items()}
+        failed: set[int] = set()
+        while going := [r for r, k in at.items() if k > 0 and r not in failed]:
+            targets = {}
+            for rid in going:
+                here, k = w.position(rid), at[rid]
+                at[rid] = next((j for j in range(k) if w.clear_path(rid, here, paths[rid][j])), k - 1)
+                targets[rid] = paths[rid][at[rid]]
+            for rid, ok in self.move_all(targets).items():
+                if not ok and math.dist(w.position(rid), targets[rid]) > self.robot.radius:
+                    failed.add(rid)  # blocked on the way: it did not get back
+        return {rid: rid not in failed for rid in paths}
 
     def drive_round(self, rid: int, target: Point) -> bool:
         """Drive rid to target, following the walls that hold it there (both ways round); back

@@ -12,8 +12,9 @@ too.
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Collection
+from collections.abc import Collection, Sequence
 from enum import Enum
 
 from swarmphys.control.mover import Mover
@@ -31,7 +32,7 @@ from swarmphys.control.rules import (
 )
 from swarmphys.world.physics import TouchEvent
 
-__all__ = ["Mode", "WallFollower", "linked"]
+__all__ = ["Mode", "WallFollower", "linked", "run_together"]
 
 Point = tuple[float, float]
 Vector = tuple[float, float]
@@ -102,15 +103,29 @@ class WallFollower:
         self.anchor: Point | None = None  # a robot (or keep slot) it is linked to
         self.start = m.world.position(rid)
         self.path = [self.start]
+        self._was: tuple[Point, float, bool] = (
+            self.start,
+            math.inf,
+            False,
+        )  # (p, dist, pressed) before the step
 
     def run(self, limit: int) -> DriveResult:
         """Drive for at most `limit` physics steps."""
-        w = self.m.world
-        w.set_driven(self.rid, True)
-        w.drain_touches()
+        self.begin()
         for _ in range(limit):
             if self._step():
                 break
+        return self.end()
+
+    def begin(self) -> None:
+        """The drive starts: the body is driven, and only touches from now on count."""
+        w = self.m.world
+        w.set_driven(self.rid, True)
+        w.drain_touches()
+
+    def end(self) -> DriveResult:
+        """The drive ends: the body is parked where it stands, and this is what it did."""
+        w = self.m.world
         w.set_driven(self.rid, False)
         here = w.position(self.rid)
         self.path.append(here)
@@ -129,6 +144,14 @@ class WallFollower:
     # -- one physics step --------------------------------------------------------------------
     def _step(self) -> bool:
         """One step of the drive; True when the drive ends."""
+        if self.command():
+            return True
+        self.m.step()
+        return self.after([t for t in self.m.world.drain_touches() if t.robot == self.rid])
+
+    def command(self) -> bool:
+        """Before a physics step: this step's velocity; True when the drive ends here (arrived,
+        its last link about to break, or pushing against a robot)."""
         w, R = self.m.world, self.m.robot.radius
         p = w.position(self.rid)
         if self.walled and math.dist(p, self.path[-1]) > R:
@@ -154,11 +177,18 @@ class WallFollower:
             self._touch(p)
         if self.release is not None and self.m.release(self.rid, p, self.release):
             self.release = None
-        if self._physics_step(p):
+        self._was = (p, dist, blocked and press is not None)
+        return False
+
+    def after(self, hits: list[TouchEvent]) -> bool:
+        """After the physics step, with its touch events of this robot: True when the drive ends
+        (what it touched, a neck, or the mode's rule)."""
+        p, dist, pressed_still = self._was
+        if self._touched(p, hits):
             return True
         if self.mode is Mode.FOLLOWING:
             return self._follow_on(p, dist)
-        return self._head_on(dist, blocked and press is not None)
+        return self._head_on(dist, pressed_still)
 
     def _velocity(self, p: Point, dist: float) -> Vector:
         """This step's command: toward the goal, or along the wall it follows; it leaves the
@@ -192,12 +222,10 @@ class WallFollower:
         """It touches a wall (or a body) at p: from now on it records its way."""
         self.walled, self.first = True, self.first or p
 
-    def _physics_step(self, p: Point) -> bool:
-        """The world steps; True when what it touched ends the drive: a robot, or a neck
-        narrower than itself (it backs off to p, where it stood a step ago)."""
+    def _touched(self, p: Point, hits: list[TouchEvent]) -> bool:
+        """The step's touches; True when they end the drive: a robot, or a neck narrower than
+        itself (it backs off to p, where it stood a step ago)."""
         w = self.m.world
-        self.m.step()
-        hits: list[TouchEvent] = [t for t in w.drain_touches() if t.robot == self.rid]
         if any(h.kind == "robot" for h in hits):
             near = math.dist(w.position(self.rid), self.target) <= TOUCH_ARRIVAL * self.m.robot.radius
             self.status = DriveStatus.ARRIVED if near else DriveStatus.ROBOT
@@ -256,3 +284,33 @@ class WallFollower:
         if -n[1] * slid[0] + n[0] * slid[1] < 0.0:  # it slid clockwise round the obstacle
             self.hand = -self.hand
         return True
+
+
+def run_together(m: Mover, followers: Sequence[WallFollower], limits: Sequence[int]) -> list[DriveResult]:
+    """Several wall-following drives in the same physics steps (second chances of one deployment
+    step, chosen apart), each for at most its `limit` steps; each sees only its own touches, and
+    the others' robots hold no link for it (they are not where the network stands)."""
+    for f in followers:
+        f.begin()
+    results: dict[int, DriveResult] = {}
+    live = list(range(len(followers)))
+    for step in itertools.count():
+        going = []
+        for k in live:
+            if step >= limits[k] or followers[k].command():
+                results[k] = followers[k].end()
+            else:
+                going.append(k)
+        if not going:
+            break
+        m.step()
+        hits: dict[int, list[TouchEvent]] = {}
+        for t in m.world.drain_touches():
+            hits.setdefault(t.robot, []).append(t)
+        live = []
+        for k in going:
+            if followers[k].after(hits.get(followers[k].rid, [])):
+                results[k] = followers[k].end()
+            else:
+                live.append(k)
+    return [results[k] for k in range(len(followers))]

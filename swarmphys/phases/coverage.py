@@ -95,6 +95,7 @@ class CoveragePhase:
             # on its touch ring: it gets no wall-following drives (tiny robots, see DiscRobot.fast)
             second_chances=cov.second_chances and not disc.fast,
             screen=cov.screen_second_chances,
+            second_chances_at_once=cov.second_chances_at_once,
         )
         self.episode = ep = Episode(
             scn, disc, self.planner, on_snapshot=on_snapshot, every=every, hooks=hooks

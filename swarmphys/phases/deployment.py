@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from collections import Counter
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -24,27 +24,17 @@ from swarmphys.phases.episode import Episode
 from swarmphys.phases.homing_moves import HomingMoves
 from swarmphys.phases.live import LiveCoverage
 from swarmphys.phases.perception import Perception, Timers
+from swarmphys.phases.second_chances import drive_together
+from swarmphys.phases.trial import Placed, Trial
 from swarmphys.world.sensing import wrap_angle
 
-__all__ = ["MIN_ROOM", "Deployment", "Placed"]
+__all__ = ["MIN_ROOM", "Deployment", "Placed", "Trial"]
 
 Point = tuple[float, float]
 
 # Room for a new robot (7.4) needs at least this fraction of r_v of travel (below every shipped
 # floor's two diameters, 4 R >= 0.1 r_v, so their runs are unchanged).
 MIN_ROOM = 0.09
-
-
-@dataclass(frozen=True)
-class Placed:
-    """An accepted test drive: its expansion, the new slot and the robot holding it."""
-
-    exp: Expansion
-    slot: int
-    driver: int
-    outcome: Outcome
-    from_base: bool
-    path: tuple[Point, ...] = ()  # where a wall-following drive went (to retrace)
 
 
 class Deployment:
@@ -113,11 +103,14 @@ class Deployment:
         accepted one's push runs in the same physics steps. Returns the robots placed."""
         if len(exps) == 1:
             return int(self.cycle(exps[0]))
-        self.shared_steps += 1
+        self.shared_steps += len({e.path[0] for e in exps}) > 1
         self._drivers = set()
         self._tracing = self.footprints
         try:
-            placed = [p for e in exps if (p := self.try_drive(e)) is not None]
+            if len(exps) > 1 and self.homing is None and all(e.follow for e in exps):
+                placed = drive_together(self, exps)  # second chances apart: the same physics steps
+            else:
+                placed = [p for e in exps if (p := self.try_drive(e)) is not None]
             if self._tracing is not None:
                 self._tracing.pushes()
                 for p in placed:  # a placed driver stands in its new slot while the pushes run
@@ -142,38 +135,64 @@ class Deployment:
         its driver goes back and its item is open again (`CoveragePlanner.detour`, `retract`)."""
         apart = self.planner.protocol == "share"
         near: set[int] = set()  # the slots of the paths pushed so far (and, apart, their neighbours)
-        out = []
+        out, retracted = [], []
         for p in placed:
             path = p.exp.path
             if near & set(path[1:] if apart else path):
                 detour = self.planner.detour(p.exp, near)
                 if detour is None:
-                    self._retract(p)
+                    retracted.append(p)
                     continue
                 p = replace(p, exp=replace(p.exp, path=detour))
                 path = detour
             near |= self.planner.beside([path]) if apart else set(path)
             out.append(p)
+        # every slot given up before any driver drives back: a driver blocked on its way
+        # perceives where it stops, and must not link to a slot given up after it
+        for p in retracted:
+            self._retract(p)
+        for p in retracted:
+            self._return(p)
         return out
 
     def _retract(self, p: Placed) -> None:
-        """An accepted drive whose push cannot run this step: back to the slot it left."""
+        """An accepted drive whose push cannot run this step: its new slot is given up."""
         ep = self.episode
-        driver_slot = p.exp.path[-1]
         del ep.robot_at[p.slot]
         del ep.slot_pos[p.slot]
-        ep.slot_of[p.driver] = driver_slot
+        ep.slot_of[p.driver] = p.exp.path[-1]
         self.planner.retract(p.slot, p.exp.item)
         self.retracted += 1
+
+    def _return(self, p: Placed) -> None:
+        """The driver of a retracted drive goes back to the slot it left."""
+        ep = self.episode
         ep.moving = {p.driver}
         t0 = time.perf_counter()
-        self._go_back(p.driver, driver_slot, p.from_base, p.path)
+        self._go_back(p.driver, p.exp.path[-1], p.from_base, p.path)
         self.timers.physics += time.perf_counter() - t0
         ep.moving = set()
 
     # -- the test drive (7.3, 7.4) ------------------------------------------------------------
     def try_drive(self, exp: Expansion) -> Placed | None:
         """The test drive of one expansion; on acceptance the driver holds a new slot."""
+        trial = self.begin(exp)
+        res = self._drive(exp, trial.driver, trial.goal, trial.keep, trial.from_base)
+        outcome, accepted = self.judge(trial, res)
+        if not accepted:
+            path, stay = res.path, bool(exp.follow)
+            if self._go_back(trial.driver, trial.driver_slot, trial.from_base, path, stay=stay):
+                self.timers.physics += time.perf_counter() - trial.t0
+                self.episode.moving = set()
+                return None
+            # a wall follower that cannot find its way back but still sees the network stays
+            # where it is, as a new slot, and the push refills the slot it left
+        self.timers.physics += time.perf_counter() - trial.t0
+        return self.place(trial, res, outcome, accepted)
+
+    def begin(self, exp: Expansion) -> Trial:
+        """Before a test drive: its driver (a new robot from the base station, or the robot of
+        the driver's slot) and the world point of its goal."""
         ep = self.episode
         path = exp.path
         driver_slot = path[-1]
@@ -197,8 +216,12 @@ class Deployment:
         keep = [where[k] for k in exp.keep]
         start = ep.world.position(driver)
         ep.moving = {driver}
-        t0 = time.perf_counter()
-        res = self._drive(exp, driver, goal, keep, from_base)
+        return Trial(exp, driver, driver_slot, from_base, goal, ideal, keep, start, time.perf_counter())
+
+    def judge(self, trial: Trial, res: DriveResult) -> tuple[Outcome, bool]:
+        """After a test drive: what the driver's sensors tell, and whether the planner accepts it
+        (a rejected item is closed, retried or given its second chance)."""
+        ep, exp, driver = self.episode, trial.exp, trial.driver
         status = res.status
         if status == DriveStatus.ROBOT and res.touched and all(t in ep.dead for t in res.touched):
             status = DriveStatus.INERT  # the body it touched answers no message: a dead robot (8.1.4)
@@ -212,9 +235,9 @@ class Deployment:
             res.travelled >= max(4.0 * radius, MIN_ROOM * visibility),
             tuple(s * 2 * math.pi / ep.world.touch_sensors for s in res.wall_sensors),
             res.stalled,
-            self.seen(driver, None if from_base else driver_slot) if exp.follow else (),
+            self.seen(driver, None if trial.from_base else trial.driver_slot) if exp.follow else (),
             *(
-                self.stop_view(driver, goal, start)
+                self.stop_view(driver, trial.goal, trial.start)
                 if status == DriveStatus.WALL and not exp.follow and self.planner.screen
                 else ((), None, None)
             ),
@@ -222,27 +245,25 @@ class Deployment:
         # A drive stopped by a dead body stays where it stopped, under both rule sets: the dead
         # robot stood where a robot was needed, and its replacement takes the place beside it.
         accepted = outcome.room if status == DriveStatus.INERT else self.planner.accepts(outcome, exp)
-        if not accepted:
+        if accepted:
+            self.planner.close(exp.item)
+        else:
             self.planner.reject(exp.item, outcome)
             self.rejected += 1
             self.rejections[(str(status), outcome.room)] += 1
-            if self._go_back(driver, driver_slot, from_base, res.path, stay=bool(exp.follow)):
-                self.timers.physics += time.perf_counter() - t0
-                ep.moving = set()
-                return None
-            # a wall follower that cannot find its way back but still sees the network stays
-            # where it is, as a new slot, and the push refills the slot it left
-        else:
-            self.planner.close(exp.item)
-        self.timers.physics += time.perf_counter() - t0
+        return outcome, accepted
+
+    def place(self, trial: Trial, res: DriveResult, outcome: Outcome, accepted: bool) -> Placed:
+        """The driver holds a new slot where its drive ended."""
+        ep, exp, driver = self.episode, trial.exp, trial.driver
         new_slot = self.planner.new_slot()
         if self.homing is not None:  # odometry's length of the new link; how far from the ideal
-            self.homing.lengths[frozenset((driver_slot, new_slot))] = res.travelled
-            if accepted and status in (DriveStatus.ARRIVED, DriveStatus.SIGHT) and not exp.follow:
-                self.homing.record(ep.world.position(driver), ideal)
+            self.homing.lengths[frozenset((trial.driver_slot, new_slot))] = res.travelled
+            if accepted and res.status in (DriveStatus.ARRIVED, DriveStatus.SIGHT) and not exp.follow:
+                self.homing.record(ep.world.position(driver), trial.ideal)
         self.planner.record_origin(new_slot, exp.item)
         ep.assign(new_slot, driver)
-        return Placed(exp, new_slot, driver, outcome, from_base, res.path)
+        return Placed(exp, new_slot, driver, outcome, trial.from_base, res.path)
 
     def _drive(
         self, exp: Expansion, driver: int, goal: Point, keep: list[Point], from_base: bool

@@ -94,6 +94,9 @@ class CoverageParams:
     # the network watches both ways (CoveragePlanner's screen, `coverage._watched`); off by
     # default: it saves drives but loses rooms behind doors on real maps (README "Rules")
     screen_second_chances: bool = False
+    # (swarmphys rules) second chances a deployment step may run at once, their drives apart (no
+    # slot of one beside a slot of another); 1: one per base station a step
+    second_chances_at_once: int = 8
     # how base stations share a step's work: "share" (a base with no item of its own takes one
     # too) or "closest" (8.1.5: only items closest to it); unset: share under the swarmphys
     # rules, closest under the thesis rules
@@ -223,6 +226,7 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
     integer(file, "coverage.directions", cov.directions, 4)
     in_range(file, "coverage.bearing_noise", cov.bearing_noise, 0.0)
     integer(file, "coverage.full_check_every", cov.full_check_every, 1)
+    integer(file, "coverage.second_chances_at_once", cov.second_chances_at_once, 1)
     for key in (
         "frontier_only",
         "parallel_bases",

@@ -60,6 +60,7 @@ def test_bad_scenario_exits_2_with_one_message(tmp_path: Path, capsys) -> None:
         (["--bearing-noise", "-1"], "coverage.bearing_noise"),
         (["--full-check-every", "0"], "coverage.full_check_every"),
         (["--full-check-every", "x"], "invalid int value"),
+        (["--second-chances-at-once", "0"], "coverage.second_chances_at_once: must be at least 1, got 0"),
         (["--event", "30,10"], "--event 30,10: at: (30, 10) is not in free space"),
         (["--event", "20,10,0"], "--event 20,10,0: lambda: must be greater than 0"),
         (["--event", "20,10,0.001"], "undetectable"),

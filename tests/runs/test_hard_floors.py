@@ -153,10 +153,11 @@ def test_two_base_stations_take_second_chances_in_the_same_step_and_only_at_the_
 def test_a_follower_cut_off_by_a_push_that_fell_short_drives_back_into_sight() -> None:
     """The first second chance in a corridor 0.6 wide ends where only the slot it left sees it.
     If the push that refills that slot falls short (here its movers do not move at all), the new
-    robot would be cut off: it drives back along its way until it sees the network again."""
+    robot would be cut off: it drives back along its way until it sees the network again. (One
+    second chance a step, so that each is a `try_drive` of its own.)"""
     from swarmphys.phases.coverage import CoveragePhase
 
-    sim = CoveragePhase(floors.corridor(0.6, 40.0, R, RV))
+    sim = CoveragePhase(floors.corridor(0.6, 40.0, R, RV).with_overrides(second_chances_at_once=1))
     ctl = sim.controller
     try_, push = sim.deployment.try_drive, sim.deployment.push_paths
     placed = []
@@ -194,7 +195,7 @@ def test_a_follower_cut_off_by_a_push_that_fell_short_drives_back_into_sight() -
 def test_in_an_open_room_the_screen_skips_second_chances_and_changes_nothing_else() -> None:
     """rect-25x20 has no obstacle: no second chance places a robot there (each drives back), so
     skipping some must leave every robot where it was without the screen, and the run shorter
-    by exactly the skipped drives: one deployment step each."""
+    by exactly the skipped drives: one deployment step each (one second chance a step)."""
     import numpy as np
 
     from swarmphys import load_scenario
@@ -202,7 +203,8 @@ def test_in_an_open_room_the_screen_skips_second_chances_and_changes_nothing_els
 
     runs = {}
     for screen in (True, False):
-        sim = CoveragePhase(load_scenario("rect-25x20", screen_second_chances=screen))
+        scn = load_scenario("rect-25x20", screen_second_chances=screen, second_chances_at_once=1)
+        sim = CoveragePhase(scn)
         followed = []
         try_ = sim.deployment.try_drive
 

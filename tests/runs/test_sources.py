@@ -96,8 +96,9 @@ def _hall(protocol: str, rules: str = "swarmphys") -> Scenario:
 
 
 def _tagged(sim: CoveragePhase) -> tuple[list[list[Expansion]], list[int]]:
-    """Record the expansions of every step and the physics steps in which robots from both
-    base stations were driven at once (robots tagged by the base station that emitted them)."""
+    """Record the expansions of every step and the physics steps of steps of first drives in
+    which robots from both base stations were driven at once (robots tagged by the base station
+    that emitted them; the second chances of a step run at once whichever base they are from)."""
     steps: list[list[Expansion]] = []
     both: list[int] = []
     source: dict[int, int] = {}
@@ -113,6 +114,8 @@ def _tagged(sim: CoveragePhase) -> tuple[list[list[Expansion]], list[int]]:
         return round_(exps)
 
     def hook() -> None:
+        if steps and all(e.follow for e in steps[-1]):
+            return
         if {source.get(r) for r in sim.episode.moving if sim.episode.world.is_driven(r)} >= {0, 1}:
             both.append(sim.episode.world.steps)
 

@@ -422,6 +422,13 @@ BAD = [
         "at least 1",
     ),
     (
+        "bad-second-chances-at-once",
+        "visibility = 2.0\n",
+        "visibility = 2.0\n[coverage]\nsecond_chances_at_once = 0\n",
+        "coverage.second_chances_at_once",
+        "at least 1",
+    ),
+    (
         "float-full-check",
         "visibility = 2.0\n",
         "visibility = 2.0\n[coverage]\nfull_check_every = 2.5\n",

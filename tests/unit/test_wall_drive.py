@@ -8,10 +8,12 @@ import pytest
 from shapely.geometry import LineString, Point, Polygon
 
 from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, GapItem, Outcome
+from swarmphys.algorithms.items import zone
 from swarmphys.algorithms.placement import RayDrive
 from swarmphys.algorithms.screen import watched
+from swarmphys.algorithms.share import beside
 from swarmphys.bodies.disc import DiscRobot
-from swarmphys.control.drives import Controller
+from swarmphys.control.drives import Controller, WallDrive
 from swarmphys.world.physics import World
 
 R, RV = 0.1, 2.5
@@ -305,3 +307,109 @@ def test_a_robot_held_by_a_resting_robot_goes_round_it_on_its_target_s_side(side
     assert math.dist(w.position(1), target) <= 0.05 * R
     assert max(side * p[1] for p in pts) > 1.5 * R  # round the parked robot on that side
     assert math.dist(w.position(2), (0.4, 0.0)) < 1e-9  # the parked robot did not move
+
+
+# -- several second chances at once ----------------------------------------------------------
+TWO_CORRIDORS = [  # two corridors 1 m wide and 40 m long, 3 m apart (a wall between)
+    *_ring([(-0.5, -0.5), (40.0, -0.5), (40.0, 0.5), (-0.5, 0.5)]),
+    *_ring([(-0.5, 2.5), (40.0, 2.5), (40.0, 3.5), (-0.5, 3.5)]),
+]
+
+
+def _pair() -> tuple[World, Controller]:
+    w = World(TWO_CORRIDORS, R)
+    for rid, y in ((1, 0.0), (2, 3.0)):
+        w.add_robot(rid, *DiscRobot(R).build((0.0, y), 0.0))
+    return w, Controller(w, DiscRobot(R), RV)
+
+
+def test_wall_drives_together_end_as_each_would_alone() -> None:
+    """Mistake caught: drives of one step that share physics steps but not their state cleanly
+    (one's touches or steps counted for the other, one ended by the other's end): a drive into
+    each corridor's wall, together, ends where and as the same drive alone ends (the same path,
+    to the last bit), its last link about to break."""
+    a = math.radians(45.0)
+    goal = {1: (0.97 * RV * math.cos(a), 0.97 * RV * math.sin(a))}
+    goal[2] = (goal[1][0] * 0.5, 3.0 + goal[1][1])  # a steeper drive: it ends at another step
+    alone = {}
+    for rid in (1, 2):
+        w, ctl = _pair()
+        alone[rid] = ctl.wall_drive(rid, goal[rid], [w.position(rid)], hand=1)
+    w, ctl = _pair()
+    both = ctl.wall_drives([WallDrive(r, goal[r], [w.position(r)], None, 1) for r in (1, 2)])
+    for rid, res in zip((1, 2), both, strict=True):
+        assert res == alone[rid]
+        assert res.status == "sight" and res.stalled
+    assert len(both[0].path) != len(both[1].path)  # they ended at different steps
+
+
+def test_a_driver_of_the_same_step_holds_no_link() -> None:
+    """Mistake caught: a wall follower kept going by another driver of its step, which is on its
+    way and not where the network stands: beside robot 2 (driving the other way, 0.6 m off),
+    robot 1 still stops where its one link (its start) is about to break."""
+    corridor = _ring([(-0.5, -0.5), (40.0, -0.5), (40.0, 1.5), (-0.5, 1.5)])
+    w = World(corridor, R)
+    w.add_robot(1, *DiscRobot(R).build((0.0, 0.0), 0.0))
+    w.add_robot(2, *DiscRobot(R).build((3.0, 0.6), 0.0))
+    ctl = Controller(w, DiscRobot(R), RV)
+    drives = [WallDrive(1, (10.0, -1.0), [(0.0, 0.0)], None, 1), WallDrive(2, (2.5, 1.4), [], None, 1)]
+    res = ctl.wall_drives(drives)[0]
+    assert res.status == "sight"
+    assert math.dist(w.position(1), (0.0, 0.0)) == pytest.approx(RV, abs=1.0 * R)
+
+
+def test_retrace_all_brings_each_robot_back_as_retrace_does() -> None:
+    """Mistake caught: a batch way back that mixes up whose way points are whose or gives up
+    with the first robot home: both followers of the neck test come back to their starts."""
+    walls = [((-5.0, 0.5), (5.0, 0.5)), ((3.0, 0.5 - 1.9 * R), (3.0, -3.0))]
+    walls += [((-5.0, 10.5), (5.0, 10.5)), ((3.0, 10.5 - 1.9 * R), (3.0, 7.0))]
+    w = World(walls, R)
+    ctl = Controller(w, DiscRobot(R), RV)
+    for rid, y in ((1, 0.0), (2, 10.0)):
+        w.add_robot(rid, *DiscRobot(R).build((0.0, y), 0.0))
+    res = ctl.wall_drives([WallDrive(r, (3.5, 2.0 + 10.0 * (r - 1)), [], None, 1) for r in (1, 2)])
+    assert all(len(r.path) > 2 for r in res)
+    assert ctl.retrace_all({1: res[0].path, 2: res[1].path}) == {1: True, 2: True}
+    assert math.dist(w.position(1), (0.0, 0.0)) <= 1.0 * R
+    assert math.dist(w.position(2), (0.0, 10.0)) <= 1.0 * R
+
+
+def _chain(n: int, at_once: int) -> CoveragePlanner:
+    """A planner on a file of n slots (slot 1 the base station), each seeing the next."""
+    p = CoveragePlanner("swarmphys", directions=4, seed=3, second_chances_at_once=at_once)
+    p.new_slot(base=True)
+    for _ in range(n - 1):
+        p.new_slot()
+    b: dict[int, dict[int, float]] = {s: {} for s in range(1, n + 1)}
+    for s in range(1, n):
+        b[s][s + 1], b[s + 1][s] = 0.0, math.pi
+    p.observe(b)
+    return p
+
+
+def _second_chances_of(p: CoveragePlanner) -> list[Expansion]:
+    """Every first drive stopped by a wall; the first step of second chances."""
+    while (step := p.next_round()) and all(e.follow == 0 for e in step):
+        for e in step:
+            p.reject(e.item, Outcome("wall", True))
+    return step
+
+
+@pytest.mark.parametrize("at_once", [1, 2, 8])
+def test_a_step_takes_the_second_chances_whose_drives_run_apart(at_once: int) -> None:
+    """Mistake caught: second chances of one step whose drivers or kept slots are the same or
+    side by side (their drives could meet), or more than asked for: on a file of 12 slots, at
+    most `at_once` of them, nearest the base first, no slot of one beside a slot of another;
+    every waiting one left out of a step of fewer than `at_once` is beside a chosen one."""
+    p = _chain(12, at_once)
+    step = _second_chances_of(p)
+    assert all(e.follow for e in step) and 1 <= len(step) <= at_once
+    near = [beside(p.b, p.bases, [zone(e)]) for e in step]
+    assert all(a.isdisjoint(b) for k, a in enumerate(near) for b in near[k + 1 :])
+    hops = [p.hop[e.path[-1]] for e in step]
+    assert hops == sorted(hops)
+    if at_once == 8:
+        assert [e.path[-1] for e in step] == [1, 5, 9]  # the file's first, fifth and ninth slots
+        for item in p._open.waiting_items():
+            mine = beside(p.b, p.bases, [zone(p._expansion(item, p._driver(item)))])
+            assert any(mine & other for other in near)

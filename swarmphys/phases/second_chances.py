@@ -1,0 +1,85 @@
+"""The second chances of one deployment step in the same physics steps (beyond the thesis).
+
+The planner chose them apart (`CoveragePlanner._more_second_chances`: no slot of one drive
+beside a slot of another), so each wall-following drive, and each driver's way back, runs as it
+would alone; only the physics steps are shared, as the pushes of several base stations share
+theirs (8.1.5). Each outcome is then judged in the planner's order, as one at a time would be.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Protocol
+
+from swarmphys.algorithms.items import Expansion, Outcome
+from swarmphys.control.drives import Controller, WallDrive
+from swarmphys.control.result import DriveResult
+from swarmphys.phases.episode import Episode
+from swarmphys.phases.perception import Perception, Timers
+from swarmphys.phases.trial import Placed, Trial
+
+__all__ = ["drive_together"]
+
+
+class Deployment(Protocol):
+    """What the batch needs of `deployment.Deployment`: its test drive's parts and its world."""
+
+    episode: Episode
+    controller: Controller
+    perception: Perception
+    timers: Timers
+
+    def begin(self, exp: Expansion) -> Trial: ...
+    def judge(self, trial: Trial, res: DriveResult) -> tuple[Outcome, bool]: ...
+    def place(self, trial: Trial, res: DriveResult, outcome: Outcome, accepted: bool) -> Placed: ...
+    def seen(self, rid: int, left: int | None = None) -> tuple[int, ...]: ...
+
+
+def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
+    """Test-drive the second chances `exps` at once; the placed ones, in the planner's order."""
+    ep = dep.episode
+    t0 = time.perf_counter()
+    trials = [dep.begin(e) for e in exps]
+    ep.moving = {t.driver for t in trials}
+    drives = [WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow) for t in trials]
+    results = dep.controller.wall_drives(drives, inert=ep.dead.keys())
+    judged = [dep.judge(t, r) for t, r in zip(trials, results, strict=True)]
+    rejected = [(t, r) for t, r, (_, ok) in zip(trials, results, judged, strict=True) if not ok]
+    back = _go_back_all(dep, rejected)
+    dep.timers.physics += time.perf_counter() - t0
+    placed = [
+        dep.place(t, r, outcome, ok)
+        for t, r, (outcome, ok) in zip(trials, results, judged, strict=True)
+        if ok or not back[t.driver]
+    ]
+    ep.moving = {p.driver for p in placed}
+    return placed
+
+
+def _go_back_all(dep: Deployment, rejected: list[tuple[Trial, DriveResult]]) -> dict[int, bool]:
+    """`Deployment._go_back` for the rejected drivers at once: back along the walls they
+    followed, then to their slots. False for a driver that could not get back but sees the
+    network: it stays where it is, as a new slot."""
+    ep = dep.episode
+    out: dict[int, bool] = {}
+    driving = []
+    for t, r in rejected:
+        if t.from_base:  # it goes back into its base station (the base robot stands there)
+            ep.unspawn(t.driver)
+            out[t.driver] = True
+        else:
+            driving.append((t, r))
+    ep.moving = {t.driver for t, _ in driving}
+    dep.controller.retrace_all({t.driver: r.path for t, r in driving if len(r.path) > 2})
+    home = {t.driver: ep.slot_pos[t.driver_slot] for t, _ in driving}
+    arrived = dep.controller.move_all(home, avoid=bool(ep.dead))
+    for t, _ in driving:
+        if arrived[t.driver]:
+            out[t.driver] = True
+        elif dep.seen(t.driver, t.driver_slot):
+            out[t.driver] = False
+        else:  # blocked on the way back: the slot is where it stopped
+            ep.assign(t.driver_slot, t.driver)
+            dep.perception.observe([t.driver_slot])
+            out[t.driver] = True
+    return out
