@@ -175,7 +175,7 @@ class CoveragePlanner(ExpansionPlanner):
             if exp is None:
                 break
             mine = self._beside_zones([exp])
-            if mine & busy:
+            if mine & busy or exp.item in self.deferred:  # (a deferred one leads a step, or waits)
                 held.append(exp.item)
                 continue
             busy |= mine

@@ -56,6 +56,9 @@ class ExpansionPlanner(SlotNetwork):
         self.closed: set[Item] = set()
         self._uncovered: dict[tuple[int, int], tuple[int, ...]] = {}  # edge -> its uncovered sides
         self._open = OpenItems()  # queued items, second chances, stranded items
+        # second chances whose drive met another of its step, or whose push could not run: they
+        # lead a step of second chances, never join one as an extra (`_more_second_chances`)
+        self.deferred: set[Item] = set()
         self._gap_dirty: set[int] = set()  # slots whose gap probes may have changed
         self.cycle = 0
         self.tol = angle_tol  # angles closer than this to 0 or pi are degenerate (noisy bearings)
@@ -281,6 +284,16 @@ class ExpansionPlanner(SlotNetwork):
             return
         self.closed.add(item)
 
+    def defer(self, item: Item) -> bool:
+        """A second chance whose drive met another drive of its step (chosen apart, but wall
+        followers go on along walls): it waits for its turn again, once; False the second time
+        (then it is judged as it ended)."""
+        if item in self.deferred:
+            return False
+        self.deferred.add(item)
+        self._push_later(item)
+        return True
+
     def _second_chance(self) -> Expansion | None:
         """The nearest item waiting for its second chance that is still open, if any."""
         while (item := self._open.pop_later()) is not None:
@@ -380,7 +393,8 @@ class ExpansionPlanner(SlotNetwork):
         self._gap_dirty.discard(slot)
         self.made_by.pop(slot, None)
         self.closed.discard(item)
-        if self._open.second_chance_given(item):  # a second chance: it waits for its turn again
-            self._push_later(item)
+        if self._open.second_chance_given(item):  # a second chance: it waits for its turn again,
+            self._push_later(item)  # to lead a step (never an extra one: never retracted twice)
+            self.deferred.add(item)
         else:
             self._push(item, kind=1 if isinstance(item, GapItem) else 0)

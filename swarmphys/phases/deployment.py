@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import time
 from collections import Counter
+from collections.abc import Collection
 from dataclasses import replace
 from typing import Any
 
@@ -218,9 +219,10 @@ class Deployment:
         ep.moving = {driver}
         return Trial(exp, driver, driver_slot, from_base, goal, ideal, keep, start, time.perf_counter())
 
-    def judge(self, trial: Trial, res: DriveResult) -> tuple[Outcome, bool]:
+    def judge(self, trial: Trial, res: DriveResult, away: Collection[int] = ()) -> tuple[Outcome, bool]:
         """After a test drive: what the driver's sensors tell, and whether the planner accepts it
-        (a rejected item is closed, retried or given its second chance)."""
+        (a rejected item is closed, retried or given its second chance); `away`: the other
+        drivers of its step (`seen`)."""
         ep, exp, driver = self.episode, trial.exp, trial.driver
         status = res.status
         if status == DriveStatus.ROBOT and res.touched and all(t in ep.dead for t in res.touched):
@@ -235,7 +237,7 @@ class Deployment:
             res.travelled >= max(4.0 * radius, MIN_ROOM * visibility),
             tuple(s * 2 * math.pi / ep.world.touch_sensors for s in res.wall_sensors),
             res.stalled,
-            self.seen(driver, None if trial.from_base else trial.driver_slot) if exp.follow else (),
+            self.seen(driver, None if trial.from_base else trial.driver_slot, away) if exp.follow else (),
             *(
                 self.stop_view(driver, trial.goal, trial.start)
                 if status == DriveStatus.WALL and not exp.follow and self.planner.screen
@@ -296,16 +298,23 @@ class Deployment:
         home_b = wrap_angle(math.atan2(start[1] - y, start[0] - x) - heading)
         return view, goal_b, home_b
 
-    def seen(self, rid: int, left: int | None = None) -> tuple[int, ...]:
+    def seen(self, rid: int, left: int | None = None, away: Collection[int] = ()) -> tuple[int, ...]:
         """Slots whose robots rid sees (its camera, at the end of a drive), and the slot `left`
-        that rid left if it sees that place (the push refills it)."""
+        that rid left if it sees that place (the push refills it). The robots `away` (the other
+        drivers of a step of second chances) are where their drives took them, not in their
+        slots: their slots count where rid sees the place, as for `left`."""
         ep = self.episode
-        out = [ep.slot_of[o] for o in ep.camera.neighbours(rid) if o in ep.slot_of and o != rid]
-        if left is not None and left not in out:
-            p, q = ep.world.position(rid), ep.slot_pos[left]
-            if math.dist(p, q) < ep.scn.robot.visibility and ep.world.line_of_sight(p, q):
-                out.append(left)
+        here = [o for o in ep.camera.neighbours(rid) if o in ep.slot_of and o != rid and o not in away]
+        out = [ep.slot_of[o] for o in here]
+        for slot in [left, *(ep.slot_of.get(o) for o in away)]:
+            if slot is not None and slot not in out and self._sees_place(rid, ep.slot_pos[slot]):
+                out.append(slot)
         return tuple(out)
+
+    def _sees_place(self, rid: int, q: Point) -> bool:
+        """Would rid's camera see a robot standing at q?"""
+        p = self.episode.world.position(rid)
+        return math.dist(p, q) < self.episode.scn.robot.visibility and self.episode.world.line_of_sight(p, q)
 
     def _go_back(
         self, driver: int, slot: int, from_base: bool, path: tuple[Point, ...] = (), stay: bool = False

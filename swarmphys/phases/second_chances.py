@@ -9,11 +9,13 @@ theirs (8.1.5). Each outcome is then judged in the planner's order, as one at a 
 from __future__ import annotations
 
 import time
+from collections.abc import Collection
 from typing import Protocol
 
+from swarmphys.algorithms.coverage import CoveragePlanner
 from swarmphys.algorithms.items import Expansion, Outcome
 from swarmphys.control.drives import Controller, WallDrive
-from swarmphys.control.result import DriveResult
+from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.phases.episode import Episode
 from swarmphys.phases.perception import Perception, Timers
 from swarmphys.phases.trial import Placed, Trial
@@ -25,12 +27,13 @@ class Deployment(Protocol):
     """What the batch needs of `deployment.Deployment`: its test drive's parts and its world."""
 
     episode: Episode
+    planner: CoveragePlanner
     controller: Controller
     perception: Perception
     timers: Timers
 
     def begin(self, exp: Expansion) -> Trial: ...
-    def judge(self, trial: Trial, res: DriveResult) -> tuple[Outcome, bool]: ...
+    def judge(self, trial: Trial, res: DriveResult, away: Collection[int] = ()) -> tuple[Outcome, bool]: ...
     def place(self, trial: Trial, res: DriveResult, outcome: Outcome, accepted: bool) -> Placed: ...
     def seen(self, rid: int, left: int | None = None) -> tuple[int, ...]: ...
 
@@ -43,14 +46,22 @@ def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
     ep.moving = {t.driver for t in trials}
     drives = [WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow) for t in trials]
     results = dep.controller.wall_drives(drives, inert=ep.dead.keys())
-    judged = [dep.judge(t, r) for t, r in zip(trials, results, strict=True)]
-    rejected = [(t, r) for t, r, (_, ok) in zip(trials, results, judged, strict=True) if not ok]
-    back = _go_back_all(dep, rejected)
+    drivers = {t.driver for t in trials}
+    judged: list[tuple[Outcome, bool] | None] = []
+    for t, r in zip(trials, results, strict=True):
+        met = r.status == DriveStatus.ROBOT and not drivers.isdisjoint(r.touched)
+        if met and dep.planner.defer(t.exp.item):
+            judged.append(None)  # it met another driver of the step: tried again later
+        else:
+            judged.append(dep.judge(t, r, drivers - {t.driver}))
+    back = _go_back_all(
+        dep, [(t, r) for t, r, j in zip(trials, results, judged, strict=True) if not (j and j[1])]
+    )
     dep.timers.physics += time.perf_counter() - t0
     placed = [
-        dep.place(t, r, outcome, ok)
-        for t, r, (outcome, ok) in zip(trials, results, judged, strict=True)
-        if ok or not back[t.driver]
+        dep.place(t, r, *j)
+        for t, r, j in zip(trials, results, judged, strict=True)
+        if j is not None and (j[1] or not back[t.driver])
     ]
     ep.moving = {p.driver for p in placed}
     return placed
