@@ -219,10 +219,16 @@ class Deployment:
         ep.moving = {driver}
         return Trial(exp, driver, driver_slot, from_base, goal, ideal, keep, start, time.perf_counter())
 
-    def judge(self, trial: Trial, res: DriveResult, away: Collection[int] = ()) -> tuple[Outcome, bool]:
+    def judge(self, trial: Trial, res: DriveResult) -> tuple[Outcome, bool]:
         """After a test drive: what the driver's sensors tell, and whether the planner accepts it
-        (a rejected item is closed, retried or given its second chance); `away`: the other
-        drivers of its step (`seen`)."""
+        (a rejected item is closed, retried or given its second chance)."""
+        outcome, accepted = self.assess(trial, res)
+        self.record(trial, outcome, accepted)
+        return outcome, accepted
+
+    def assess(self, trial: Trial, res: DriveResult, away: Collection[int] = ()) -> tuple[Outcome, bool]:
+        """What the driver's sensors tell after its drive, and whether the planner would accept
+        it; `away`: the other drivers of its step (`seen`)."""
         ep, exp, driver = self.episode, trial.exp, trial.driver
         status = res.status
         if status == DriveStatus.ROBOT and res.touched and all(t in ep.dead for t in res.touched):
@@ -247,13 +253,17 @@ class Deployment:
         # A drive stopped by a dead body stays where it stopped, under both rule sets: the dead
         # robot stood where a robot was needed, and its replacement takes the place beside it.
         accepted = outcome.room if status == DriveStatus.INERT else self.planner.accepts(outcome, exp)
-        if accepted:
-            self.planner.close(exp.item)
-        else:
-            self.planner.reject(exp.item, outcome)
-            self.rejected += 1
-            self.rejections[(str(status), outcome.room)] += 1
         return outcome, accepted
+
+    def record(self, trial: Trial, outcome: Outcome, accepted: bool) -> None:
+        """The planner learns the outcome: an accepted item closes; a rejected one is closed,
+        retried or given its second chance."""
+        if accepted:
+            self.planner.close(trial.exp.item)
+        else:
+            self.planner.reject(trial.exp.item, outcome)
+            self.rejected += 1
+            self.rejections[(str(outcome.status), outcome.room)] += 1
 
     def place(self, trial: Trial, res: DriveResult, outcome: Outcome, accepted: bool) -> Placed:
         """The driver holds a new slot where its drive ended."""

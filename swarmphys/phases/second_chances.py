@@ -3,7 +3,9 @@
 The planner chose them apart (`CoveragePlanner._more_second_chances`: no slot of one drive
 beside a slot of another), so each wall-following drive, and each driver's way back, runs as it
 would alone; only the physics steps are shared, as the pushes of several base stations share
-theirs (8.1.5). Each outcome is then judged in the planner's order, as one at a time would be.
+theirs (8.1.5). Each outcome is then judged in the planner's order, as one at a time would be,
+except that a base station places one robot a step: a second drive that would place one from
+the same base waits for a later step.
 """
 
 from __future__ import annotations
@@ -33,7 +35,8 @@ class Deployment(Protocol):
     timers: Timers
 
     def begin(self, exp: Expansion) -> Trial: ...
-    def judge(self, trial: Trial, res: DriveResult, away: Collection[int] = ()) -> tuple[Outcome, bool]: ...
+    def assess(self, trial: Trial, res: DriveResult, away: Collection[int] = ()) -> tuple[Outcome, bool]: ...
+    def record(self, trial: Trial, outcome: Outcome, accepted: bool) -> None: ...
     def place(self, trial: Trial, res: DriveResult, outcome: Outcome, accepted: bool) -> Placed: ...
     def seen(self, rid: int, left: int | None = None) -> tuple[int, ...]: ...
 
@@ -46,14 +49,7 @@ def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
     ep.moving = {t.driver for t in trials}
     drives = [WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow) for t in trials]
     results = dep.controller.wall_drives(drives, inert=ep.dead.keys())
-    drivers = {t.driver for t in trials}
-    judged: list[tuple[Outcome, bool] | None] = []
-    for t, r in zip(trials, results, strict=True):
-        met = r.status == DriveStatus.ROBOT and not drivers.isdisjoint(r.touched)
-        if met and dep.planner.defer(t.exp.item):
-            judged.append(None)  # it met another driver of the step: tried again later
-        else:
-            judged.append(dep.judge(t, r, drivers - {t.driver}))
+    judged = _judge_all(dep, trials, results)
     back = _go_back_all(
         dep, [(t, r) for t, r, j in zip(trials, results, judged, strict=True) if not (j and j[1])]
     )
@@ -65,6 +61,29 @@ def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
     ]
     ep.moving = {p.driver for p in placed}
     return placed
+
+
+def _judge_all(
+    dep: Deployment, trials: list[Trial], results: list[DriveResult]
+) -> list[tuple[Outcome, bool] | None]:
+    """Each drive's outcome and acceptance, in the planner's order; None for a drive that waits
+    for a later step to lead (`CoveragePlanner.defer`): one that met another driver of the step,
+    or a second to place a robot from the same base station (one at a time, the first one's
+    robot would have changed what it found; its item may be covered by then)."""
+    drivers = {t.driver for t in trials}
+    out: list[tuple[Outcome, bool] | None] = []
+    placing: set[int] = set()  # the base stations whose push of this step is taken
+    for t, r in zip(trials, results, strict=True):
+        outcome, ok = dep.assess(t, r, drivers - {t.driver})
+        met = r.status == DriveStatus.ROBOT and not drivers.isdisjoint(r.touched)
+        if (met or (ok and t.exp.path[0] in placing)) and dep.planner.defer(t.exp.item):
+            out.append(None)
+            continue
+        dep.record(t, outcome, ok)
+        out.append((outcome, ok))
+        if ok:
+            placing.add(t.exp.path[0])
+    return out
 
 
 def _go_back_all(dep: Deployment, rejected: list[tuple[Trial, DriveResult]]) -> dict[int, bool]:
