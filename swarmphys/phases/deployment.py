@@ -108,7 +108,7 @@ class Deployment:
         self._drivers = set()
         self._tracing = self.footprints
         try:
-            if len(exps) > 1 and self.homing is None and all(e.follow for e in exps):
+            if len(exps) > 1 and all(e.follow for e in exps):
                 placed = drive_together(self, exps)  # second chances apart: the same physics steps
             else:
                 placed = [p for e in exps if (p := self.try_drive(e)) is not None]
@@ -170,7 +170,7 @@ class Deployment:
         ep = self.episode
         ep.moving = {p.driver}
         t0 = time.perf_counter()
-        self._go_back(p.driver, p.exp.path[-1], p.from_base, p.path)
+        self.go_back(p.driver, p.exp.path[-1], p.from_base, p.path)
         self.timers.physics += time.perf_counter() - t0
         ep.moving = set()
 
@@ -182,7 +182,7 @@ class Deployment:
         outcome, accepted = self.judge(trial, res)
         if not accepted:
             path, stay = res.path, bool(exp.follow)
-            if self._go_back(trial.driver, trial.driver_slot, trial.from_base, path, stay=stay):
+            if self.go_back(trial.driver, trial.driver_slot, trial.from_base, path, stay=stay):
                 self.timers.physics += time.perf_counter() - trial.t0
                 self.episode.moving = set()
                 return None
@@ -284,8 +284,8 @@ class Deployment:
         ep = self.episode
         release = ep.bases.get(exp.path[-1])
         keep_all = self.planner.rules == "thesis"
-        if exp.follow and self.homing is not None:  # the push that refills its slot reads it
-            self.homing.note_start(driver)
+        if exp.follow:
+            self.note_follow(driver)
         if exp.follow:  # a second chance: slide along and follow the walls it meets
             return self.controller.wall_drive(
                 driver, goal, keep, release=release, hand=exp.follow, inert=ep.dead.keys()
@@ -326,7 +326,7 @@ class Deployment:
         p = self.episode.world.position(rid)
         return math.dist(p, q) < self.episode.scn.robot.visibility and self.episode.world.line_of_sight(p, q)
 
-    def _go_back(
+    def go_back(
         self, driver: int, slot: int, from_base: bool, path: tuple[Point, ...] = (), stay: bool = False
     ) -> bool:
         """The rejected driver returns to its slot (or into its base station); False when it
@@ -335,7 +335,8 @@ class Deployment:
         if from_base:  # it goes back into its base station (the base robot stands there)
             ep.unspawn(driver)
             return True
-        if self.homing is not None and len(path) <= 2:
+        if self.homes(path):
+            assert self.homing is not None
             back = self.homing.go_back(driver, self._drivers)
         else:
             if len(path) > 2:  # it went along walls: back the way it came
@@ -347,6 +348,16 @@ class Deployment:
             ep.assign(slot, driver)  # blocked on the way back: the slot is where it stopped
             self.perception.observe([slot])
         return True
+
+    def homes(self, path: tuple[Point, ...]) -> bool:
+        """Does a rejected driver whose drive went along `path` go back by homing on bearings
+        (the homing motion, a drive that followed no wall)?"""
+        return self.homing is not None and len(path) <= 2
+
+    def note_follow(self, driver: int) -> None:
+        """(homing) A second chance begins: the push that refills its slot reads where it left."""
+        if self.homing is not None:
+            self.homing.note_start(driver)
 
     # -- the push (7.3, 8.1.4) ----------------------------------------------------------------
     def settle(self, placed: list[Placed]) -> None:

@@ -39,6 +39,11 @@ class Deployment(Protocol):
     def record(self, trial: Trial, outcome: Outcome, accepted: bool) -> None: ...
     def place(self, trial: Trial, res: DriveResult, outcome: Outcome, accepted: bool) -> Placed: ...
     def seen(self, rid: int, left: int | None = None) -> tuple[int, ...]: ...
+    def note_follow(self, driver: int) -> None: ...
+    def homes(self, path: tuple[tuple[float, float], ...]) -> bool: ...
+    def go_back(
+        self, driver: int, slot: int, from_base: bool, path: tuple[tuple[float, float], ...], stay: bool
+    ) -> bool: ...
 
 
 def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
@@ -46,8 +51,13 @@ def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
     ep = dep.episode
     t0 = time.perf_counter()
     trials = [dep.begin(e) for e in exps]
+    for t in trials:
+        dep.note_follow(t.driver)
     ep.moving = {t.driver for t in trials}
-    drives = [WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow) for t in trials]
+    drives = [
+        WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow, t.start)
+        for t in trials
+    ]
     results = dep.controller.wall_drives(drives, inert=ep.dead.keys())
     judged = _judge_all(dep, trials, results)
     back = _go_back_all(
@@ -87,16 +97,15 @@ def _judge_all(
 
 
 def _go_back_all(dep: Deployment, rejected: list[tuple[Trial, DriveResult]]) -> dict[int, bool]:
-    """`Deployment._go_back` for the rejected drivers at once: back along the walls they
+    """`Deployment.go_back` for the rejected drivers at once: back along the walls they
     followed, then to their slots. False for a driver that could not get back but sees the
     network: it stays where it is, as a new slot."""
     ep = dep.episode
     out: dict[int, bool] = {}
     driving = []
     for t, r in rejected:
-        if t.from_base:  # it goes back into its base station (the base robot stands there)
-            ep.unspawn(t.driver)
-            out[t.driver] = True
+        if t.from_base or dep.homes(r.path):  # into its base station, or home on bearings
+            out[t.driver] = dep.go_back(t.driver, t.driver_slot, t.from_base, r.path, stay=True)
         else:
             driving.append((t, r))
     ep.moving = {t.driver for t, _ in driving}
