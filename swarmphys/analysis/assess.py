@@ -12,12 +12,13 @@ from typing import Any
 
 import numpy as np
 from scipy import ndimage
+from shapely.geometry import MultiPolygon, Polygon
 
 from swarmphys.analysis.cells import outline
 from swarmphys.analysis.homology import betti_numbers, floor_holes
 from swarmphys.analysis.metrics import coverage_report, free_space
 from swarmphys.analysis.reach import body_reach, coverable, robot_region
-from swarmphys.analysis.voronoi import hexagonality, voronoi_cells
+from swarmphys.analysis.voronoi import network_hexagonality
 from swarmphys.scenario.spec import Point, Scenario
 
 __all__ = ["FinalAnalysis", "UnreachedRegion", "analyse", "unreached_regions"]
@@ -64,14 +65,18 @@ class FinalAnalysis:
 
 
 def unreached_regions(
-    scn: Scenario, uncovered: np.ndarray, cell: float, unreachable: np.ndarray
+    scn: Scenario,
+    uncovered: np.ndarray,
+    cell: float,
+    unreachable: np.ndarray,
+    free: Polygon | MultiPolygon | None = None,
 ) -> tuple[UnreachedRegion, ...]:
     """Uncovered sample points of the coverage grid (cell size `cell`, over free space's bounding
     box) grouped into 4-connected regions; those larger than a robot (pi R^2), largest first.
-    `unreachable` marks the samples no robot could see."""
+    `unreachable` marks the samples no robot could see; `free` is free space if at hand."""
     if not len(uncovered):
         return ()
-    minx, miny = free_space(scn).bounds[:2]
+    minx, miny = (free_space(scn) if free is None else free).bounds[:2]
     col = np.rint((uncovered[:, 0] - minx) / cell - 0.5).astype(np.int64)
     row = np.rint((uncovered[:, 1] - miny) / cell - 0.5).astype(np.int64)
     grid = np.zeros((row.max() + 1, col.max() + 1), dtype=bool)
@@ -104,25 +109,25 @@ def analyse(
 ) -> FinalAnalysis:
     """The final figures of a network: positions (n, 2) of the alive robots, their ids (same
     order) and the neighbour pairs among them."""
-    rep = coverage_report(scn, positions)
+    free = free_space(scn)  # computed once: every figure below needs it
+    rep = coverage_report(scn, positions, free=free)
     # An uncovered point is out of reach (9.3) when no robot could see it from anywhere it can
     # get to, or when no robot's body can come within R of it (farther than 2R from every place
     # a robot centre can get to): the slivers between specks and the notches of ragged walls of
     # a raw map, which the grid check does not count among the reachable cells either.
     lost = np.zeros(0, bool)
     if len(rep.uncovered):
-        region = robot_region(scn)
+        region = robot_region(scn, free)
         lost = ~(coverable(scn, rep.uncovered, region) & body_reach(scn, rep.uncovered, region))
     unreachable = float(np.count_nonzero(lost)) * rep.cell * rep.cell
     reachable_samples = rep.n_samples - int(np.count_nonzero(lost))
     covered = rep.n_samples - len(rep.uncovered)
-    cells = voronoi_cells(scn, positions) if len(positions) else []
     return FinalAnalysis(
         coverage=rep.fraction,
-        unreached=unreached_regions(scn, rep.uncovered, rep.cell, lost),
+        unreached=unreached_regions(scn, rep.uncovered, rep.cell, lost, free),
         unreachable_area=unreachable,
         coverage_reachable=covered / reachable_samples if reachable_samples > 0 else 0.0,
-        hexagonality=hexagonality(cells),
+        hexagonality=network_hexagonality(scn, positions, free),
         betti=betti_numbers(ids, edges),
-        floor_holes=floor_holes(scn),
+        floor_holes=floor_holes(scn, free),
     )

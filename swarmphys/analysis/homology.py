@@ -39,11 +39,11 @@ def betti_numbers(vertices: Iterable[int], edges: Iterable[tuple[int, int]]) -> 
     return (int(betti[0]), int(betti[1]))
 
 
-def floor_holes(scn: Scenario) -> int:
+def floor_holes(scn: Scenario, free: BaseGeometry | None = None) -> int:
     """Holes of the free space the base stations stand in: the obstacles (and free-standing
     barriers) that stand apart in it; obstacles touching the boundary or each other count as
-    the one shape they make."""
-    free: BaseGeometry = free_space(scn)
+    the one shape they make. `free` is the scenario's free space if at hand."""
+    free = free_space(scn) if free is None else free
     if scn.barriers:  # a barrier is a wall of no thickness: cut it out with a hair's width
         minx, miny, maxx, maxy = free.bounds
         hair = 1e-7 * max(maxx - minx, maxy - miny, 1.0)

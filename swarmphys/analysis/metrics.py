@@ -44,8 +44,9 @@ __all__ = [
 ]
 
 MAX_SAMPLES = 250_000  # cap on the grid cells over the free-space bounding box
-_MAX_TILES = 1024  # wall pruning tiles per coverage computation
 _CHUNK = 1 << 20  # elements per (pairs x walls) block in the line-of-sight test
+_LINES = 1 << 13  # sight lines per STRtree query
+_FEW_WALLS = 64  # up to this many walls a sight line is tested against all of them
 _EPS = 1e-9  # relative slack for ceil / floor of the bound formulas
 
 
@@ -90,6 +91,27 @@ def _point_segment_distances(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> n
     return np.sqrt(np.einsum("nwj,nwj->nw", d, d))
 
 
+def _crosses(
+    px: np.ndarray,
+    py: np.ndarray,
+    qx: np.ndarray,
+    qy: np.ndarray,
+    ax: np.ndarray,
+    ay: np.ndarray,
+    bx: np.ndarray,
+    by: np.ndarray,
+) -> np.ndarray:
+    """Elementwise (numpy broadcasting): sight line p q meets wall a b at a point strictly
+    between p and q. The one formula of every sight test, so each gives the same answer."""
+    ex, ey = bx - ax, by - ay  # wall directions
+    d1 = ex * (py - ay) - ey * (px - ax)  # side of p w.r.t. the wall line
+    d2 = ex * (qy - ay) - ey * (qx - ax)
+    fx, fy = qx - px, qy - py
+    d3 = fx * (ay - py) - fy * (ax - px)  # side of a w.r.t. the sight line
+    d4 = fx * (by - py) - fy * (bx - px)
+    return (d1 * d2 < 0) & (d3 * d4 <= 0)
+
+
 def _blocked(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(m,) bool: segment p_i q_i meets some wall a_k b_k at a point strictly between p_i and q_i.
 
@@ -99,19 +121,41 @@ def _blocked(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.n
     out = np.zeros(m, dtype=bool)
     if m == 0 or w == 0:
         return out
-    ax, ay, bx, by = a[:, 0], a[:, 1], b[:, 0], b[:, 1]
-    ex, ey = bx - ax, by - ay  # wall directions
     step = max(1, _CHUNK // w)
     for s in range(0, m, step):
-        px, py = p[s : s + step, 0:1], p[s : s + step, 1:2]
-        qx, qy = q[s : s + step, 0:1], q[s : s + step, 1:2]
-        d1 = ex * (py - ay) - ey * (px - ax)  # side of p w.r.t. the wall line
-        d2 = ex * (qy - ay) - ey * (qx - ax)
-        fx, fy = qx - px, qy - py
-        d3 = fx * (ay - py) - fy * (ax - px)  # side of a w.r.t. the sight line
-        d4 = fx * (by - py) - fy * (bx - px)
-        out[s : s + step] = ((d1 * d2 < 0) & (d3 * d4 <= 0)).any(axis=1)
+        pc, qc = p[s : s + step, None, :], q[s : s + step, None, :]  # (step, 1, 2) against (w, 2)
+        hit = _crosses(pc[..., 0], pc[..., 1], qc[..., 0], qc[..., 1], a[:, 0], a[:, 1], b[:, 0], b[:, 1])
+        out[s : s + step] = hit.any(axis=1)
     return out
+
+
+class WallIndex:
+    """The walls in an STRtree, for many sight lines at once: a line is tested (by the formula
+    of :func:`_blocked`) only against the walls whose bounding box meets its own, widened by
+    `margin` (far more than the formula's rounding error). A wall outside cannot meet the line;
+    the formula could pass it by rounding alone, when it is collinear with the line."""
+
+    def __init__(self, a: np.ndarray, b: np.ndarray, margin: float) -> None:
+        self.a, self.b, self.margin = a, b, margin
+        # x and y of both ends, each contiguous: picking candidates from them is cheap
+        self.ends = [np.ascontiguousarray(c) for c in (a[:, 0], a[:, 1], b[:, 0], b[:, 1])]
+        self.tree: shapely.STRtree | None = None  # few walls: testing them all is cheaper than boxes
+        if len(a) > _FEW_WALLS:
+            self.tree = shapely.STRtree(np.asarray(shapely.linestrings(np.stack([a, b], axis=1))))
+
+    def blocked(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """(m,) bool: segment p_i q_i meets some wall strictly between p_i and q_i."""
+        if self.tree is None:
+            return _blocked(p, q, self.a, self.b)
+        out = np.zeros(len(p), dtype=bool)
+        for s in range(0, len(p), _LINES):
+            pc, qc = p[s : s + _LINES], q[s : s + _LINES]
+            lo, hi = np.minimum(pc, qc) - self.margin, np.maximum(pc, qc) + self.margin
+            line, wall = self.tree.query(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
+            sight = [np.ascontiguousarray(c).take(line) for c in (pc[:, 0], pc[:, 1], qc[:, 0], qc[:, 1])]
+            hit = _crosses(*sight, *(c.take(wall) for c in self.ends))
+            out[s + line[hit]] = True
+        return out
 
 
 # --------------------------------------------------------------------------- coverage
@@ -152,11 +196,9 @@ def sample_grid(
     return np.column_stack([gx[keep], gy[keep]]), cell
 
 
-def _seen(
-    samples: np.ndarray, tree: cKDTree, robots: np.ndarray, r_v: float, a: np.ndarray, b: np.ndarray
-) -> np.ndarray:
+def _seen(samples: np.ndarray, tree: cKDTree, robots: np.ndarray, r_v: float, walls: WallIndex) -> np.ndarray:
     """(s,) bool: sample sees a robot within r_v; candidates are tried nearest first, k growing 4x
-    per round."""
+    per round, each candidate rank for every open sample at once."""
     n = len(robots)
     seen = np.zeros(len(samples), dtype=bool)
     active = np.arange(len(samples))
@@ -172,7 +214,7 @@ def _seen(
             if not cand.any():
                 break
             rows = np.flatnonzero(cand)
-            ok = ~_blocked(samples[active[rows]], robots[idx[rows, j]], a, b)
+            ok = ~walls.blocked(samples[active[rows]], robots[idx[rows, j]])
             seen[active[rows[ok]]] = True
             open_[rows[ok]] = False
         # still unseen and every queried candidate was real: there may be more, farther ones
@@ -185,39 +227,27 @@ def _seen(
 
 def visible(scn: Scenario, samples: np.ndarray, robots: Any) -> np.ndarray:
     """(s,) bool: the sample point lies within r_v of some robot with no wall strictly between."""
-    r_v = scn.robot.visibility
     samples = _as_points(samples)
     robots = _as_points(robots)
-    seen = np.zeros(len(samples), dtype=bool)
     if len(samples) == 0 or len(robots) == 0:
-        return seen
+        return np.zeros(len(samples), dtype=bool)
     a, b = _walls_array(scn)
-    tree = cKDTree(robots)
-    # tiles of side >= r_v: a sight line from a sample in a tile stays within r_v + half-diagonal
-    # of the tile centre, so only walls that near can block it
-    minx, miny = samples.min(axis=0)
-    maxx, maxy = samples.max(axis=0)
-    tile = max(r_v, math.sqrt(max((maxx - minx) * (maxy - miny), 1e-12) / _MAX_TILES))
-    ix = np.floor((samples[:, 0] - minx) / tile).astype(np.int64)
-    iy = np.floor((samples[:, 1] - miny) / tile).astype(np.int64)
-    key = ix * (iy.max() + 1) + iy
-    order = np.argsort(key, kind="stable")
-    keys, starts = np.unique(key[order], return_index=True)
-    groups = np.split(order, starts[1:])
-    tx, ty = ix[order[starts]], iy[order[starts]]
-    centres = np.column_stack([minx + (tx + 0.5) * tile, miny + (ty + 0.5) * tile])
-    reach = r_v + tile * math.sqrt(0.5) + 1e-9 * (1 + r_v)
-    near = _point_segment_distances(centres, a, b) <= reach if len(a) else np.zeros((len(keys), 0), bool)
-    for g, members in enumerate(groups):
-        w = near[g]
-        seen[members] = _seen(samples[members], tree, robots, r_v, a[w], b[w])
-    return seen
+    # a wall whose box is this far from a sight line's box cannot meet it, rounding included
+    extent = max(float(np.abs(x).max(initial=0.0)) for x in (samples, robots, a, b))
+    walls = WallIndex(a, b, 1e-9 * (1.0 + extent))
+    return _seen(samples, cKDTree(robots), robots, scn.robot.visibility, walls)
 
 
-def coverage_report(scn: Scenario, positions: Any, resolution: float | None = None) -> CoverageReport:
-    """Coverage with line of sight (see coverage_fraction), plus the uncovered sample points."""
+def coverage_report(
+    scn: Scenario,
+    positions: Any,
+    resolution: float | None = None,
+    free: Polygon | MultiPolygon | None = None,
+) -> CoverageReport:
+    """Coverage with line of sight (see coverage_fraction), plus the uncovered sample points;
+    `free` is the scenario's free space if at hand."""
     r_v = scn.robot.visibility
-    free = free_space(scn)
+    free = free_space(scn) if free is None else free
     samples, cell = sample_grid(free, resolution if resolution else r_v / 25)
     if len(samples) == 0:
         return CoverageReport(0.0, samples, cell, 0)

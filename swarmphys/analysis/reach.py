@@ -21,11 +21,12 @@ from swarmphys.scenario.spec import Scenario
 __all__ = ["body_reach", "coverable", "robot_region"]
 
 
-def robot_region(scn: Scenario) -> Polygon | MultiPolygon:
+def robot_region(scn: Scenario, free: Polygon | MultiPolygon | None = None) -> Polygon | MultiPolygon:
     """Where a robot's centre can be and get to from a base station: free space shrunk by R
-    (barriers too), the components that hold a base station."""
+    (barriers too), the components that hold a base station. `free` is the scenario's free
+    space if at hand."""
     r = scn.robot.radius
-    shrunk: BaseGeometry = free_space(scn).buffer(-r)
+    shrunk: BaseGeometry = (free_space(scn) if free is None else free).buffer(-r)
     if scn.barriers:
         shrunk = shrunk.difference(unary_union([LineString(b) for b in scn.barriers]).buffer(r))
     parts = list(getattr(shrunk, "geoms", [shrunk]))
@@ -34,6 +35,35 @@ def robot_region(scn: Scenario) -> Polygon | MultiPolygon:
     keep = [p for p in parts if any(p.distance(Point(b)) <= reach for b in scn.base_stations)]
     merged = unary_union(keep) if keep else Polygon()
     return merged if isinstance(merged, Polygon | MultiPolygon) else Polygon()
+
+
+def _along(coords: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """(k, 2) the points at distances `dist` along the polyline `coords`, in numpy: within
+    rounding error of shapely's line_interpolate_point (to pick the points worth asking it for)."""
+    seg = np.diff(coords, axis=0)
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    start = np.concatenate([[0.0], np.cumsum(length)])
+    i = np.clip(np.searchsorted(start, dist, side="right") - 1, 0, len(seg) - 1)
+    frac = np.divide(dist - start[i], length[i], out=np.zeros(len(dist)), where=length[i] > 0)
+    return coords[i] + np.clip(frac, 0.0, 1.0)[:, None] * seg[i]
+
+
+def _outline_points(
+    region: Polygon | MultiPolygon, spacing: float, tree: cKDTree, reach: float
+) -> np.ndarray:
+    """Shapely's points every `spacing` along each ring of the region's outline, those that may
+    lie within `reach` of a point of `tree`. Shapely walks a ring from its start for every point,
+    so it is asked only for the ones :func:`_along` (off by rounding error only) puts within
+    reach + spacing: none within reach is left out."""
+    pts = [np.zeros((0, 2))]
+    for line in shapely.get_parts(region.boundary):
+        n = max(2, math.ceil(line.length / spacing) + 1)
+        dist = np.linspace(0, line.length, n)
+        d, _ = tree.query(_along(shapely.get_coordinates(line), dist), distance_upper_bound=reach + spacing)
+        wanted = dist[np.isfinite(d)]
+        if wanted.size:
+            pts.append(shapely.get_coordinates(shapely.line_interpolate_point(line, wanted)))
+    return np.vstack(pts)
 
 
 def _stand_points(region: Polygon | MultiPolygon, spacing: float, near: np.ndarray, r_v: float) -> np.ndarray:
@@ -52,15 +82,12 @@ def _stand_points(region: Polygon | MultiPolygon, spacing: float, near: np.ndarr
         shapely.prepare(region)
         inside = shapely.contains_xy(region, gx, gy)
         pts.append(np.column_stack([gx[inside], gy[inside]]))
-    for line in shapely.get_parts(region.boundary):
-        n = max(2, math.ceil(line.length / spacing) + 1)
-        pts.append(
-            shapely.get_coordinates(shapely.line_interpolate_point(line, np.linspace(0, line.length, n)))
-        )
-    allp = np.vstack(pts) if pts else np.zeros((0, 2))
+    tree = cKDTree(near)
+    pts.append(_outline_points(region, spacing, tree, r_v))
+    allp = np.vstack(pts)
     if not len(allp):
         return allp
-    d, _ = cKDTree(near).query(allp, distance_upper_bound=r_v)
+    d, _ = tree.query(allp, distance_upper_bound=r_v)
     return allp[np.isfinite(d)]
 
 

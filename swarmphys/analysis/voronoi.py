@@ -17,7 +17,7 @@ from shapely.geometry import MultiPolygon, Polygon
 from swarmphys.analysis.metrics import free_space
 from swarmphys.scenario.spec import Scenario
 
-__all__ = ["MIN_EDGE_FRACTION", "VoronoiCell", "hexagonality", "voronoi_cells"]
+__all__ = ["MIN_EDGE_FRACTION", "VoronoiCell", "hexagonality", "network_hexagonality", "voronoi_cells"]
 
 # A Voronoi edge shorter than this fraction of the median nearest-neighbour spacing is not
 # counted as a side: a slightly perturbed hexagonal lattice has cells with one or two tiny extra
@@ -43,21 +43,15 @@ def _spacing(pts: np.ndarray) -> float:
     return float(np.median(np.asarray(dist)[:, 1]))
 
 
-def voronoi_cells(
-    scn: Scenario, positions: Any, min_edge_fraction: float = MIN_EDGE_FRACTION
-) -> list[VoronoiCell]:
-    """One cell per robot position (rows of `positions`), clipped to the floor's free space.
+def _unclipped(
+    free: Polygon | MultiPolygon, pts: np.ndarray, min_edge_fraction: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The unclipped cells of two or more robots: polygons, side counts and whether each lies
+    entirely inside (prepared) free space.
 
     Four far points around the floor close every region, so each robot's region is a finite
-    convex polygon; the cell is that polygon intersected with free space.
+    convex polygon.
     """
-    pts = np.asarray(positions, dtype=float).reshape(-1, 2)
-    if len(pts) == 0:
-        return []
-    free = free_space(scn)
-    shapely.prepare(free)
-    if len(pts) == 1:
-        return [VoronoiCell(0, free, 0, False)]
     minx, miny, maxx, maxy = free.bounds
     span = 10.0 * max(maxx - minx, maxy - miny, 1.0)
     cx, cy = (minx + maxx) / 2, (miny + maxy) / 2
@@ -77,8 +71,24 @@ def voronoi_cells(
     nxt[starts + sizes - 1] = starts  # each region's last vertex joins its first
     edge = np.linalg.norm(verts[nxt] - verts, axis=1)
     sides = np.bincount(owner, weights=edge > min_edge, minlength=len(pts)).astype(int)
-    polys = shapely.polygons(shapely.linearrings(verts, indices=owner))
+    polys = np.asarray(shapely.polygons(shapely.linearrings(verts, indices=owner)), dtype=object)
     interior = np.asarray(shapely.contains(free, polys), dtype=bool)
+    return polys, sides, interior
+
+
+def voronoi_cells(
+    scn: Scenario, positions: Any, min_edge_fraction: float = MIN_EDGE_FRACTION
+) -> list[VoronoiCell]:
+    """One cell per robot position (rows of `positions`), clipped to the floor's free space: the
+    robot's (finite, convex) Voronoi region intersected with free space."""
+    pts = np.asarray(positions, dtype=float).reshape(-1, 2)
+    if len(pts) == 0:
+        return []
+    free = free_space(scn)
+    shapely.prepare(free)
+    if len(pts) == 1:
+        return [VoronoiCell(0, free, 0, False)]
+    polys, sides, interior = _unclipped(free, pts, min_edge_fraction)
     clipped = np.asarray(shapely.intersection(polys, free), dtype=object)
     areal = np.isin(shapely.get_type_id(clipped), (3, 6))  # Polygon, MultiPolygon
     cells = []
@@ -87,6 +97,25 @@ def voronoi_cells(
         cell = clipped[i] if areal[i] else Polygon()
         cells.append(VoronoiCell(i, cell, int(sides[i]), bool(interior[i])))
     return cells
+
+
+def network_hexagonality(
+    scn: Scenario,
+    positions: Any,
+    free: Polygon | MultiPolygon | None = None,
+    min_edge_fraction: float = MIN_EDGE_FRACTION,
+) -> float | None:
+    """hexagonality(voronoi_cells(scn, positions)), without clipping the cells to free space
+    (only pictures need the clipped cells); `free` is the scenario's free space if at hand."""
+    pts = np.asarray(positions, dtype=float).reshape(-1, 2)
+    if len(pts) < 2:  # a lone robot's cell is the floor, which walls cut: not interior
+        return None
+    free = free_space(scn) if free is None else free
+    shapely.prepare(free)
+    _, sides, interior = _unclipped(free, pts, min_edge_fraction)
+    if not interior.any():
+        return None
+    return int(np.count_nonzero(sides[interior] == 6)) / int(np.count_nonzero(interior))
 
 
 def hexagonality(cells: list[VoronoiCell]) -> float | None:
