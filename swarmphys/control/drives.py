@@ -43,8 +43,6 @@ class WallDrive:
     keep: list[Point]
     release: Point | None
     hand: int
-    # where it starts, its slot (or base station), which holds a link for the others (None: none)
-    home: Point | None = None
 
 
 class Controller(Mover):
@@ -101,15 +99,13 @@ class Controller(Mover):
 
     def wall_drives(self, drives: Sequence[WallDrive], inert: Collection[int] = ()) -> list[DriveResult]:
         """Several wall-following drives (as `wall_drive`, hand != 0) in the same physics steps:
-        the second chances of one deployment step, chosen apart. A driver holds no link for
-        another where it goes (it is on its way); its slot does, as it would one at a time."""
+        the second chances of one deployment step, chosen apart. Each driver holds no link for
+        another (it is on its way, not where the network stands)."""
         drivers = {d.rid for d in drives}
-        made = []
-        for d in drives:
-            keep = [*d.keep, *(o.home for o in drives if o.rid != d.rid and o.home is not None)]
-            made.append(
-                self._follower(d.rid, d.target, keep, d.release, d.hand, None, None, {*inert, *drivers})
-            )
+        made = [
+            self._follower(d.rid, d.target, d.keep, d.release, d.hand, None, None, {*inert, *drivers})
+            for d in drives
+        ]
         return run_together(self, [f for f, _ in made], [n for _, n in made])
 
     def _follower(

@@ -54,10 +54,7 @@ def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
     for t in trials:
         dep.note_follow(t.driver)
     ep.moving = {t.driver for t in trials}
-    drives = [
-        WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow, t.start)
-        for t in trials
-    ]
+    drives = [WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow) for t in trials]
     results = dep.controller.wall_drives(drives, inert=ep.dead.keys())
     judged = _judge_all(dep, trials, results)
     back = _go_back_all(

@@ -353,8 +353,8 @@ def test_a_driver_of_the_same_step_holds_no_link() -> None:
     w.add_robot(2, *DiscRobot(R).build((3.0, 0.6), 0.0))
     ctl = Controller(w, DiscRobot(R), RV)
     drives = [
-        WallDrive(1, (10.0, -1.0), [(0.0, 0.0)], None, 1, (0.0, 0.0)),
-        WallDrive(2, (2.5, 1.4), [], None, 1, (39.0, 1.0)),
+        WallDrive(1, (10.0, -1.0), [(0.0, 0.0)], None, 1),
+        WallDrive(2, (2.5, 1.4), [], None, 1),
     ]
     res = ctl.wall_drives(drives)[0]
     assert res.status == "sight"
@@ -418,18 +418,21 @@ def test_a_step_takes_the_second_chances_whose_drives_run_apart(at_once: int) ->
             assert any(mine & other for other in near)
 
 
-def test_the_slot_of_another_driver_of_the_step_holds_a_link() -> None:
-    """Mistake caught: a driver of a batch stopped short because another driver of its step is
-    away from its slot (one at a time, the robot of that slot would be there and see it): robot
-    1 goes on past its own link, as far as robot 2's slot down its corridor sees it, while robot 2
-    drives in the other corridor."""
-    w, ctl = _pair()
-    home2 = (2.0, -0.3)  # robot 2's slot, in robot 1's corridor (it starts from the other one)
-    drives = [
-        WallDrive(1, (10.0, 1.0), [(0.0, 0.0)], None, 1, (0.0, 0.0)),
-        WallDrive(2, (-0.4, 3.0), [w.position(2)], None, 1, home2),
-    ]
-    res = ctl.wall_drives(drives)[0]
-    assert res.status == "sight"
-    assert math.dist(w.position(1), (0.0, 0.0)) > RV  # its own link broke long before
-    assert math.dist(w.position(1), home2) == pytest.approx(RV, abs=1.0 * R)
+def test_a_deferred_second_chance_waits_once_and_then_leads_a_step() -> None:
+    """Mistake caught: a second chance deferred for ever (a run that never ends) or deferred into
+    a step as an extra again (where it can be deferred again): the second deferral is refused,
+    and it comes back once, as the first of a later step (when it is the nearest waiting)."""
+    p = _chain(12, 8)
+    step = _second_chances_of(p)
+    later = step[1].item
+    assert p.defer(later) and not p.defer(later)  # its drive met another: it waits
+    for e in step:
+        if e.item != later:
+            p.reject(e.item, Outcome("stuck", True, stalled=True))
+    firsts = []
+    while step := p.next_round():
+        assert all(e.item != later for e in step[1:])  # never an extra
+        firsts.append(step[0].item)
+        for e in step:
+            p.reject(e.item, Outcome("stuck", True, stalled=True))
+    assert firsts.count(later) == 1 and later in p.closed
