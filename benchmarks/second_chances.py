@@ -3,8 +3,8 @@
 - `off`: `second_chances = false` (every item a wall stopped is closed: what a plain probe leaves);
 - `one a step`: `second_chances_at_once = 1`, one second chance per base station a deployment
   step, each driven on its own (how second chances ran before several could run at once);
-- `at once`: the default, up to `second_chances_at_once` (8) per base station a step whose drives
-  run apart, driven in the same physics steps; `32 at once` up to 32.
+- `at once`: the default, up to `second_chances_at_once` (32) per base station a step whose
+  drives run apart, driven in the same physics steps; `8 at once` up to 8.
 
 Floors: the open hall, a 300 x 200 campus of eight blocks (R = 0.25, r_v = 5, as the scale
 floors), the default room, two peer maps, and the real maps of the bundled collection. The
@@ -31,8 +31,8 @@ from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validat
 MODES: dict[str, dict[str, Any]] = {
     "off": {"second_chances": False},
     "one a step": {"second_chances_at_once": 1},
+    "8 at once": {"second_chances_at_once": 8},
     "at once": {},
-    "32 at once": {"second_chances_at_once": 32},
 }
 OPEN = ("hall-100x60", "campus-300x200", "rect-25x20")  # nothing behind their walls
 PEERS = ("sim_006", "sim_002")
@@ -106,7 +106,7 @@ def main() -> None:
     header = ["floor", "second chances", "robots", "coverage", "complete", "cycles", "physics steps"]
     header += ["physics / off", "wall s", "wall / off"]
     print(table(header, rows(names, done)))
-    for mode in ("one a step", "at once", "32 at once"):
+    for mode in ("one a step", "8 at once", "at once"):
         f = [done[(n, mode)]["physics_steps"] / done[(n, "off")]["physics_steps"] for n in names]
         print(f"\n{mode}: physics steps {min(f):.2f}-{max(f):.2f} x those with none (median {statistics.median(f):.2f})")
 

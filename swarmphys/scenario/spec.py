@@ -96,7 +96,7 @@ class CoverageParams:
     screen_second_chances: bool = False
     # (swarmphys rules) second chances a deployment step may run at once, their drives apart (no
     # slot of one beside a slot of another); 1: one per base station a step
-    second_chances_at_once: int = 8
+    second_chances_at_once: int = 32
     # how base stations share a step's work: "share" (a base with no item of its own takes one
     # too) or "closest" (8.1.5: only items closest to it); unset: share under the swarmphys
     # rules, closest under the thesis rules
