@@ -108,7 +108,8 @@ def main() -> None:
     print(table(header, rows(names, done)))
     for mode in ("one a step", "8 at once", "at once"):
         f = [done[(n, mode)]["physics_steps"] / done[(n, "off")]["physics_steps"] for n in names]
-        print(f"\n{mode}: physics steps {min(f):.2f}-{max(f):.2f} x those with none (median {statistics.median(f):.2f})")
+        med = statistics.median(f)
+        print(f"\n{mode}: physics steps {min(f):.2f}-{max(f):.2f} x those with none (median {med:.2f})")
 
 
 if __name__ == "__main__":
