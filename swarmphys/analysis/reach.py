@@ -66,22 +66,28 @@ def _outline_points(
     return np.vstack(pts)
 
 
-def _stand_points(region: Polygon | MultiPolygon, spacing: float, near: np.ndarray, r_v: float) -> np.ndarray:
-    """Points of the region a robot could stand on, within r_v of some `near` point: a grid of
-    the given spacing inside it, and its outline every `spacing` (so thin parts are not missed)."""
+def _grid_points(
+    region: Polygon | MultiPolygon, spacing: float, near: np.ndarray, r_v: float
+) -> list[np.ndarray]:
+    """The points of a grid of the given spacing inside the region, over the box of the `near`
+    points grown by r_v (none, or one array)."""
     minx, miny = near.min(axis=0) - r_v
     maxx, maxy = near.max(axis=0) + r_v
     rminx, rminy, rmaxx, rmaxy = region.bounds
     minx, miny, maxx, maxy = max(minx, rminx), max(miny, rminy), min(maxx, rmaxx), min(maxy, rmaxy)
-    pts = []
-    if maxx > minx and maxy > miny:
-        mx, my = np.meshgrid(
-            np.arange(minx, maxx + spacing, spacing), np.arange(miny, maxy + spacing, spacing)
-        )
-        gx, gy = mx.ravel(), my.ravel()
-        shapely.prepare(region)
-        inside = shapely.contains_xy(region, gx, gy)
-        pts.append(np.column_stack([gx[inside], gy[inside]]))
+    if not (maxx > minx and maxy > miny):
+        return []
+    mx, my = np.meshgrid(np.arange(minx, maxx + spacing, spacing), np.arange(miny, maxy + spacing, spacing))
+    gx, gy = mx.ravel(), my.ravel()
+    shapely.prepare(region)
+    inside = shapely.contains_xy(region, gx, gy)
+    return [np.column_stack([gx[inside], gy[inside]])]
+
+
+def _stand_points(region: Polygon | MultiPolygon, spacing: float, near: np.ndarray, r_v: float) -> np.ndarray:
+    """Points of the region a robot could stand on, within r_v of some `near` point: a grid of
+    the given spacing inside it, and its outline every `spacing` (so thin parts are not missed)."""
+    pts = _grid_points(region, spacing, near, r_v)
     tree = cKDTree(near)
     pts.append(_outline_points(region, spacing, tree, r_v))
     allp = np.vstack(pts)

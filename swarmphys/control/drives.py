@@ -129,17 +129,7 @@ class Controller(Mover):
     def retrace(self, rid: int, path: tuple[Point, ...]) -> bool:
         """Drive back along a recorded path (odometry) to its first point, cutting straight to
         the earliest way point no wall stands between; True if it got there."""
-        w = self.world
-        k = len(path) - 1
-        while k > 0:
-            here = w.position(rid)
-            k = next((j for j in range(k) if w.clear_path(rid, here, path[j])), k - 1)
-            if (
-                not self.move_all({rid: path[k]})[rid]
-                and math.dist(w.position(rid), path[k]) > self.robot.radius
-            ):
-                return False
-        return True
+        return self.retrace_all({rid: path})[rid]
 
     def retrace_all(self, paths: Mapping[int, tuple[Point, ...]]) -> dict[int, bool]:
         """`retrace` for several robots at once (each drives its next way point in the same

@@ -103,11 +103,8 @@ class WallFollower:
         self.anchor: Point | None = None  # a robot (or keep slot) it is linked to
         self.start = m.world.position(rid)
         self.path = [self.start]
-        self._was: tuple[Point, float, bool] = (
-            self.start,
-            math.inf,
-            False,
-        )  # (p, dist, pressed) before the step
+        # where it stood before this step, its distance to the goal and whether it pressed still
+        self._was: tuple[Point, float, bool] = (self.start, math.inf, False)
 
     def run(self, limit: int) -> DriveResult:
         """Drive for at most `limit` physics steps."""

@@ -108,7 +108,7 @@ class Deployment:
         self._drivers = set()
         self._tracing = self.footprints
         try:
-            if len(exps) > 1 and all(e.follow for e in exps):
+            if all(e.follow for e in exps):
                 placed = drive_together(self, exps)  # second chances apart: the same physics steps
             else:
                 placed = [p for e in exps if (p := self.try_drive(e)) is not None]
@@ -179,7 +179,8 @@ class Deployment:
         """The test drive of one expansion; on acceptance the driver holds a new slot."""
         trial = self.begin(exp)
         res = self._drive(exp, trial.driver, trial.goal, trial.keep, trial.from_base)
-        outcome, accepted = self.judge(trial, res)
+        outcome, accepted = self.assess(trial, res)
+        self.record(trial, outcome, accepted)
         if not accepted:
             path, stay = res.path, bool(exp.follow)
             if self.go_back(trial.driver, trial.driver_slot, trial.from_base, path, stay=stay):
@@ -218,13 +219,6 @@ class Deployment:
         start = ep.world.position(driver)
         ep.moving = {driver}
         return Trial(exp, driver, driver_slot, from_base, goal, ideal, keep, start, time.perf_counter())
-
-    def judge(self, trial: Trial, res: DriveResult) -> tuple[Outcome, bool]:
-        """After a test drive: what the driver's sensors tell, and whether the planner accepts it
-        (a rejected item is closed, retried or given its second chance)."""
-        outcome, accepted = self.assess(trial, res)
-        self.record(trial, outcome, accepted)
-        return outcome, accepted
 
     def assess(self, trial: Trial, res: DriveResult, away: Collection[int] = ()) -> tuple[Outcome, bool]:
         """What the driver's sensors tell after its drive, and whether the planner would accept
@@ -284,9 +278,8 @@ class Deployment:
         ep = self.episode
         release = ep.bases.get(exp.path[-1])
         keep_all = self.planner.rules == "thesis"
-        if exp.follow:
-            self.note_follow(driver)
         if exp.follow:  # a second chance: slide along and follow the walls it meets
+            self.note_follow(driver)
             return self.controller.wall_drive(
                 driver, goal, keep, release=release, hand=exp.follow, inert=ep.dead.keys()
             )
@@ -342,11 +335,15 @@ class Deployment:
             if len(path) > 2:  # it went along walls: back the way it came
                 self.controller.retrace(driver, path)
             back = self.controller.move_all({driver: ep.slot_pos[slot]}, avoid=bool(ep.dead))[driver]
-        if not back:
-            if stay and self.seen(driver, slot):
-                return False
-            ep.assign(slot, driver)  # blocked on the way back: the slot is where it stopped
-            self.perception.observe([slot])
+        return back or self.held_back(driver, slot, stay)
+
+    def held_back(self, driver: int, slot: int, stay: bool) -> bool:
+        """A driver blocked on its way back: False when it stays where it is as a new slot
+        (`stay`, and it sees a robot of the network); otherwise its slot is where it stopped."""
+        if stay and self.seen(driver, slot):
+            return False
+        self.episode.assign(slot, driver)
+        self.perception.observe([slot])
         return True
 
     def homes(self, path: tuple[Point, ...]) -> bool:

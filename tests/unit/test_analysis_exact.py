@@ -17,7 +17,7 @@ from shapely.ops import unary_union
 
 from swarmphys.analysis import metrics
 from swarmphys.analysis.metrics import WallIndex, _blocked
-from swarmphys.analysis.reach import _along, _stand_points
+from swarmphys.analysis.reach import _along, _grid_points, _stand_points
 from swarmphys.analysis.voronoi import hexagonality, network_hexagonality, voronoi_cells
 from swarmphys.scenario.spec import RobotSpec, Scenario
 
@@ -88,19 +88,9 @@ def test_points_along_a_polyline_are_where_shapely_puts_them(pts, fractions) -> 
 
 def _all_outline_stand_points(region: Polygon, spacing: float, near: np.ndarray, r_v: float) -> np.ndarray:
     """The stand points as first written (the oracle): the grid inside the region, then every
-    outline point, all of them interpolated by shapely, then those within r_v of a near point."""
-    minx, miny = near.min(axis=0) - r_v
-    maxx, maxy = near.max(axis=0) + r_v
-    rminx, rminy, rmaxx, rmaxy = region.bounds
-    minx, miny, maxx, maxy = max(minx, rminx), max(miny, rminy), min(maxx, rmaxx), min(maxy, rmaxy)
-    pts = []
-    if maxx > minx and maxy > miny:
-        mx, my = np.meshgrid(
-            np.arange(minx, maxx + spacing, spacing), np.arange(miny, maxy + spacing, spacing)
-        )
-        gx, gy = mx.ravel(), my.ravel()
-        inside = shapely.contains_xy(region, gx, gy)
-        pts.append(np.column_stack([gx[inside], gy[inside]]))
+    outline point, all of them interpolated by shapely, then those within r_v of a near point
+    (the grid is the module's: the pick along the outline is what is tested)."""
+    pts = _grid_points(region, spacing, near, r_v)
     for line in shapely.get_parts(region.boundary):
         n = max(2, math.ceil(line.length / spacing) + 1)
         dist = np.linspace(0, line.length, n)
