@@ -107,8 +107,8 @@ def arena() -> str:
         f"(pillar vertices: {', '.join(str(len(o)) for o in base.obstacles)})",
         "",
         "| fire | group | cars reached | wall touches | targets moved | cars routed | straight (no route) "
-        "| traded on the way | left over (m) | why not reached |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| traded on the way | made room | left over (m) | why not reached |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     total = reached = 0
     for at in ARENA_EVENTS:
@@ -125,9 +125,9 @@ def arena() -> str:
             f"| ({at[0]:g}, {at[1]:g}) | {len(e['robots'])} | {ok}/{cars} "
             f"| {sum(e.get('wall_touches', {}).values())} | {len(e.get('targets_moved', {}))} "
             f"| {sum(1 for r in e.get('routes', {}).values() if r)} | {len(e.get('direct', []))} "
-            f"| {len(e.get('traded', []))} | {', '.join(short)} | {why} |"
+            f"| {len(e.get('traded', []))} | {len(e.get('made_room', []))} | {', '.join(short)} | {why} |"
         )
-    lines.append(f"| all | | **{reached}/{total}** | | | | | | | |")
+    lines.append(f"| all | | **{reached}/{total}** | | | | | | | | |")
     return "\n".join(lines)
 
 

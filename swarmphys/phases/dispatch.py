@@ -36,6 +36,8 @@ from swarmphys.control.car_law import Odometry
 from swarmphys.control.rules import progressed
 from swarmphys.phases.dispatch_plan import RoutePlanner, to_world
 from swarmphys.phases.dispatch_record import new_entry, pose_list, record_localisation, rounded
+from swarmphys.phases.dispatch_room import BOXED_S, OUT, MakeRoom, away_sign
+from swarmphys.phases.dispatch_trade import find_trade
 from swarmphys.phases.episode import Episode, Stream, stream
 from swarmphys.scenario.spec import EventSpec
 from swarmphys.snapshot import DispatchView, EdgeKind, Snapshot
@@ -49,7 +51,6 @@ Point = tuple[float, float]
 
 _STALL_S = 10.0  # a car that gets no nearer its waypoint for this long gives up
 _REPLANS = 2  # new routes a stuck car asks for (after half of _STALL_S each) before it gives up
-_CHAIN = 3  # arrived cars at most in one trade of targets
 
 
 @dataclass
@@ -73,6 +74,7 @@ class _Drive:
     waited: bool = False
     replans: int = 0
     pressed: TouchEvent | None = None  # the push the world cut short in the last step
+    room: MakeRoom | None = None  # an arrived car making room for a boxed-in one
     time_s: float = math.nan
     why: str = "time limit"  # why it stopped short of its target, when it did
 
@@ -107,6 +109,7 @@ class Dispatcher:
         self._rank: list[int] = []  # right of way: a car waits for those before it
         self._drives: dict[int, _Drive] = {}  # the cars of the event being driven
         self._swaps: list[tuple[int, ...]] = []  # trades: the stuck car, then the arrived cars
+        self._rooms: list[tuple[int, int]] = []  # (arrived car, the boxed-in car it made room for)
         self.entries: list[dict[str, Any]] = []  # the events handled so far (a run can be stopped)
 
     # -- frames -------------------------------------------------------------------------------
@@ -198,6 +201,7 @@ class Dispatcher:
             world_targets = {r: to_world(frame, drives[r].ctl.route[-1]) for r in cars}
             entry["targets"] = {str(r): [rounded(v) for v in world_targets[r]] for r in cars}
         entry["traded"] = [list(chain) for chain in self._swaps]
+        entry["made_room"] = [list(pair) for pair in self._rooms]
         final = {r: self._true_pose(r) for r in group}
         entry["final"] = {str(r): pose_list(final[r]) for r in group}
         left_over = {r: math.dist((final[r].x, final[r].y), world_targets[r]) for r in cars}
@@ -243,7 +247,7 @@ class Dispatcher:
         self._rank = sorted(
             cars, key=lambda r: (Roadmap.length(_xy(drives[r].start_local), drives[r].ctl.route), r)
         )
-        self._drives, self._swaps = drives, []
+        self._drives, self._swaps, self._rooms = drives, [], []
         while steps < limit and not all(d.done for d in drives.values()):
             self._moving = [r for r in cars if not drives[r].done]
             rank = list(self._rank)
@@ -267,7 +271,11 @@ class Dispatcher:
                 self._odometry(d, dt)
                 if not d.link_lost and not self._sees(r, leader):
                     d.link_lost = True
-                self._check_done(d, w.time - t0, dt)
+                if d.room is None:
+                    self._check_done(d, w.time - t0, dt)
+                elif d.room.phase == "home":  # back where it stood: arrived again
+                    d.room, d.done, d.arrived, d.time_s = None, True, True, w.time - t0
+                    w.set_driven(r, False)
             self.episode.check_stop()
             if self.on_snapshot is not None and steps % self.every == 0:
                 self._emit(
@@ -316,6 +324,9 @@ class Dispatcher:
         return look
 
     def _control(self, d: _Drive, give_way: frozenset[int]) -> None:
+        if d.room is not None:
+            self._room_control(d, d.room)
+            return
         leg, waits = d.ctl.leg, d.ctl.waits
         if self.params.route:
             look = self._look(d.car.rid)
@@ -328,6 +339,8 @@ class Dispatcher:
         if d.ctl.leg != leg:
             d.best, d.since = math.inf, 0.0
         d.waited = d.ctl.waits != waits
+        if d.ctl.boxed * self.world.dt >= BOXED_S:
+            self._make_room(d)
         d.car.command(v, omega)
         press = self.world.pressed(d.car.rid)  # the touch sensor of a push the world cut short
         if press is not None and d.pressed is None:  # one push episode counts once
@@ -336,6 +349,38 @@ class Dispatcher:
             else:
                 d.robot_touches += 1
         d.pressed = press
+
+    def _make_room(self, d: _Drive) -> None:
+        """Boxed-in car d asks the arrived cars it (nearly) touches to make room (`dispatch_room`)."""
+        d.ctl.boxed, here = 0, _xy(d.est)
+        for b, e in self._drives.items():
+            near = math.dist(here, _xy(e.est)) < 2.0 * (self.radius + self.margin)
+            if e.arrived and e.room is None and near and self._straight_clear(b, away_sign(e.est, here)):
+                e.room = MakeRoom(d.car.rid, away_sign(e.est, here), e.est, OUT * self.radius)
+                e.done = e.arrived = False
+                self.world.set_driven(b, True)
+                self._rooms.append((b, d.car.rid))
+                d.since = 0.0  # it waits for the room, it is not stuck
+
+    def _room_control(self, d: _Drive, room: MakeRoom) -> None:
+        """A car making room: out, hold until the boxed-in car has gone, back."""
+        other = self._drives[room.for_car]
+        gone = other.done or math.dist(_xy(other.est), _xy(room.home)) > room.reach + 2.0 * (
+            self.radius + self.margin
+        )
+        rid = d.car.rid
+        v, omega, home = room.command(
+            d.est, d.car.gamma, self.model, self.world.dt, lambda s: self._straight_clear(rid, s), gone
+        )
+        if home:
+            room.phase = "home"
+        d.car.command(v, omega)
+
+    def _straight_clear(self, rid: int, sign: float) -> bool:
+        """Is the way clear for car rid driving straight (+1 forward, -1 back), by its look?"""
+        look = self._look(rid)
+        pts = [(sign * k * 0.5 * self.radius, 0.0) for k in (1, 2)]
+        return look(pts) >= min(self.margin, look([(0.0, 0.0)])) - 1e-3 * self.model.wheelbase
 
     def _odometry(self, d: _Drive, dt: float) -> None:
         """The pose estimate: the localised start composed with the body's motion since (7.5: no slip)."""
@@ -376,38 +421,12 @@ class Dispatcher:
             d.ctl.reroute(route)
 
     def _trade(self, d: _Drive, moving: frozenset[int]) -> bool:
-        """Trade targets along a chain of arrived cars (the corners are interchangeable, 10.2):
-        d takes the spot of an arrived car nearer to it than its own target, that car the spot
-        of the next, and the last drives on to d's target; the last goes first. Chains of up to
-        _CHAIN arrived cars, the nearest first. False when none works."""
-        rid, here, goal = d.car.rid, (d.est.x, d.est.y), d.ctl.route[-1]
-        arrived = [b for b, e in self._drives.items() if e.arrived]
-        # each candidate: the chain so far (d first) and the route of each member to the next
-        paths: list[tuple[list[int], list[list[Point]]]] = [([rid], [])]
-        for _ in range(_CHAIN):
-            longer = []
-            for chain, legs in paths:
-                x = chain[-1]
-                at = here if x == rid else _xy(self._drives[x].est)
-                for y in sorted(arrived, key=lambda b: (math.dist(at, _xy(self._drives[b].est)), b)):
-                    if y in chain:
-                        continue
-                    ignore = moving | frozenset(chain[1:]) | {y}
-                    # d stays where it is stuck until its new spot is free: every other car's
-                    # way goes round it
-                    others = ignore - {rid}
-                    leg = self.planner.reroute(
-                        x, at, _xy(self._drives[y].est), ignore if x == rid else others, into=y
-                    )
-                    if leg is None or (x == rid and Roadmap.length(here, leg) >= math.dist(here, goal)):
-                        continue  # y's spot is not on the way (for d: no nearer than its target)
-                    last = self.planner.reroute(y, _xy(self._drives[y].est), goal, others)
-                    if last is not None:
-                        self._commit_trade([*chain, y], [*legs, leg, last])
-                        return True
-                    longer.append(([*chain, y], [*legs, leg]))
-            paths = longer
-        return False
+        """Trade targets along a chain of arrived cars (`dispatch_trade`); False when none works."""
+        arrived = {b: _xy(e.est) for b, e in self._drives.items() if e.arrived}
+        found = find_trade(self.planner, d.car.rid, (d.est.x, d.est.y), d.ctl.route[-1], arrived, moving)
+        if found is not None:
+            self._commit_trade(*found)
+        return found is not None
 
     def _commit_trade(self, chain: list[int], routes: list[list[Point]]) -> None:
         """Each car of the chain drives its new route (the first, stuck one, is already driving);

@@ -44,12 +44,33 @@ def test_a_car_stuck_behind_an_arrived_car_in_a_gap_trades_targets_and_all_arriv
     assert e["traded"], f"the fire at {at} has a car behind an arrived one"
     for chain in e["traded"]:  # the stuck car, then the arrived cars whose targets moved along
         assert len(chain) >= 2 and all(str(r) in e["reached"] for r in chain)
+    _all_arrive(e, scn.obstacles)
+
+
+def _all_arrive(e: dict, obstacles) -> None:  # type: ignore[no-untyped-def,type-arg]
+    """Every car ends within a wheelbase of a distinct target, outside every pillar, with no
+    wall touch."""
     targets = {r: tuple(t) for r, t in e["targets"].items()}
     assert len(set(targets.values())) == len(targets)
-    pillars = [Polygon(o) for o in scn.obstacles]
+    pillars = [Polygon(o) for o in obstacles]
     for r, t in targets.items():
         final = e["final"][r][:2]
         assert math.dist(final, t) <= 0.16  # the wheelbase of a car of R = 0.105 (Table 7.1)
         assert all(p.distance(Point(final)) >= R - 0.01 for p in pillars)
     assert all(e["reached"].values())
     assert sum(e["wall_touches"].values()) == 0
+
+
+def test_a_car_boxed_in_by_a_pillar_and_an_arrived_car_gets_room_and_all_arrive(arena) -> None:  # type: ignore[no-untyped-def]
+    """Catches a car that gives up boxed in: at (2.9, 2.1) a car starts with a pillar just ahead
+    and a car behind that arrives at once (its target is where it stands), so no stroke of a
+    K-turn is left to it. The arrived car drives straight out of the way and back, and every car
+    arrives, that one included, with no robot touched."""
+    scn = arena.with_overrides(events=[EventSpec((2.9, 2.1), lam=2.0, threshold=0.1)])
+    (e,) = run_coverage(scn).dispatch["events"]
+    assert e["status"] == "dispatched"
+    assert e["made_room"], "no car made room"
+    for maker, boxed in e["made_room"]:
+        assert maker != boxed and e["reached"][str(maker)] and e["reached"][str(boxed)]
+    assert sum(e["robot_touches"].values()) == 0
+    _all_arrive(e, scn.obstacles)

@@ -1,0 +1,78 @@
+"""(beyond the thesis, whose cars ignore one another, 10.2) Making room: a car that has arrived
+and boxes in a car still on its way drives straight along its own axis away from it, waits
+until that car has gone, and drives straight back to where it stood.
+
+A car boxed in between an obstacle and an arrived car has no stroke of a K-turn left
+(`CarFollower`: every stroke would bring it nearer to something); a trade of targets does not
+help when the arrived car stands behind it rather than on its way. A straight stroke out and
+the same stroke back leave the arrived car where it was (it steers straight before it moves,
+so out and back are one line). Odometry measures the stroke; the look ahead keeps it clear.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from swarmphys.algorithms.localisation import Pose
+from swarmphys.bodies.car import FrontWheeledCar
+
+__all__ = ["BOXED_S", "HOLD_S", "OUT", "MakeRoom", "away_sign"]
+
+BOXED_S = 0.5  # a car boxed in this long asks the arrived cars it touches to make room
+HOLD_S = 10.0  # a car making room waits at most this long for the other to go
+OUT = 3.0  # how far it drives out, in robot radii (its arrival tolerance is L = 1.5 R)
+_STRAIGHT = 1e-3  # steering (rad) below which a stroke counts as straight
+
+Clear = Callable[[float], bool]  # is the way clear driving straight (+1 forward, -1 back)?
+
+
+def away_sign(pose: Pose, other: tuple[float, float]) -> float:
+    """+1 when driving forward takes a car at `pose` away from point `other`, else -1."""
+    ahead = (pose.x - other[0]) * math.cos(pose.theta) + (pose.y - other[1]) * math.sin(pose.theta)
+    return 1.0 if ahead >= 0.0 else -1.0
+
+
+@dataclass
+class MakeRoom:
+    """An arrived car making room for car `for_car`: out `reach` metres along its own axis
+    (`sign` +1 forward, -1 backward) from `home` (its pose estimate where it stood), then
+    holding, then back."""
+
+    for_car: int
+    sign: float
+    home: Pose
+    reach: float
+    phase: str = "out"  # "out", "hold", "back"
+    held: float = 0.0
+
+    def along(self, est: Pose) -> float:
+        """How far out it stands along its stroke (odometry)."""
+        h = self.home
+        return self.sign * ((est.x - h.x) * math.cos(h.theta) + (est.y - h.y) * math.sin(h.theta))
+
+    def command(
+        self, est: Pose, gamma: float, model: FrontWheeledCar, dt: float, clear: Clear, gone: bool
+    ) -> tuple[float, float, bool]:
+        """(v, omega, home again) for this step. `gone`: the boxed-in car no longer needs the
+        room (it has left, or stopped)."""
+        if abs(gamma) > _STRAIGHT:
+            return 0.0, -gamma / dt, False  # straighten the wheels first: out and back on one line
+        s = self.along(est)
+        out = 0.5 * (model.max_speed if self.sign > 0 else model.max_reverse)
+        back = 0.5 * (model.max_reverse if self.sign > 0 else model.max_speed)
+        if self.phase == "out":
+            if s < self.reach and out > 0.0 and clear(self.sign):
+                return self.sign * out, 0.0, False
+            self.phase = "hold"
+        if self.phase == "hold":
+            self.held += dt
+            if not gone and self.held < HOLD_S:
+                return 0.0, 0.0, False
+            self.phase = "back"
+        if s <= 1e-9:  # (odometry's rounding: the last stroke ends it exactly)
+            return 0.0, 0.0, True
+        if back > 0.0 and clear(-self.sign):
+            return -self.sign * min(back, s / dt), 0.0, False
+        return 0.0, 0.0, False  # the way back is taken for now: wait
