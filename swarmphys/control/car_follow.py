@@ -70,7 +70,6 @@ class CarFollower:
         self.strokes = 0  # strokes begun so far (how often the look ahead overruled the law)
         self.waits = 0  # steps spent waiting for a car with the right of way
         self.near_time = 0.0  # seconds spent close to the target without arriving
-        self.boxed = 0  # steps in a row with no stroke left (boxed in)
 
     def reroute(self, route: Sequence[Point]) -> None:
         """Follow a new route (same target) from its first waypoint."""
@@ -131,20 +130,18 @@ class CarFollower:
         if not law_ok and look_past is not None and not pressed:
             ahead = self._predict(gamma, steer_goal, v, self.horizon)
             if look_past(ahead) >= min(self.margin, look_past([(0.0, 0.0)])) - 1e-3 * m.wheelbase:
-                self.waits, self.boxed = self.waits + 1, 0
+                self.waits += 1
                 return 0.0, omega  # only a car with the right of way is in the way: wait for it
         if self.stroke != 0 and abs(dtheta) < self.face and law_ok:
             self.stroke = 0  # facing the waypoint with the way clear: the law drives again
-        self.boxed += 1  # (until a command below drives)
         if self.stroke == 0:
             if law_ok:
-                self.boxed = 0
                 return v, omega
             self.stroke, self.strokes = 1, self.strokes + 1
         # a stroke can stop at once (v is an input), so it looks only a few steps ahead
         for speed, goal in self._strokes(self.stroke, turn):
             if safe(speed, goal, self.stroke_horizon):
-                self.stroke, self.boxed = (1 if speed > 0.0 else -1), 0
+                self.stroke = 1 if speed > 0.0 else -1
                 return speed, (goal - gamma) / self.dt
         return 0.0, (turn * m.max_steer - gamma) / self.dt  # boxed in: stand still, steer
 

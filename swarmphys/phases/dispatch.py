@@ -36,7 +36,7 @@ from swarmphys.control.car_law import Odometry
 from swarmphys.control.rules import progressed
 from swarmphys.phases.dispatch_plan import RoutePlanner, to_world
 from swarmphys.phases.dispatch_record import new_entry, pose_list, record_localisation, rounded
-from swarmphys.phases.dispatch_room import BOXED_S, OUT, MakeRoom, away_sign
+from swarmphys.phases.dispatch_room import OUT, MakeRoom, away_sign
 from swarmphys.phases.dispatch_trade import find_trade
 from swarmphys.phases.episode import Episode, Stream, stream
 from swarmphys.scenario.spec import EventSpec
@@ -74,7 +74,8 @@ class _Drive:
     waited: bool = False
     replans: int = 0
     pressed: TouchEvent | None = None  # the push the world cut short in the last step
-    room: MakeRoom | None = None  # an arrived car making room for a boxed-in one
+    room: MakeRoom | None = None  # an arrived car making room for a stuck one
+    asked: bool = False  # it asked the arrived cars beside it for room (once)
     time_s: float = math.nan
     why: str = "time limit"  # why it stopped short of its target, when it did
 
@@ -109,7 +110,7 @@ class Dispatcher:
         self._rank: list[int] = []  # right of way: a car waits for those before it
         self._drives: dict[int, _Drive] = {}  # the cars of the event being driven
         self._swaps: list[tuple[int, ...]] = []  # trades: the stuck car, then the arrived cars
-        self._rooms: list[tuple[int, int]] = []  # (arrived car, the boxed-in car it made room for)
+        self._rooms: list[tuple[int, int]] = []  # (arrived car, the stuck car it made room for)
         self.entries: list[dict[str, Any]] = []  # the events handled so far (a run can be stopped)
 
     # -- frames -------------------------------------------------------------------------------
@@ -254,7 +255,8 @@ class Dispatcher:
             for k, r in enumerate(rank):
                 d = drives[r]
                 if not d.done:
-                    self._control(d, frozenset(c for c in rank[:k] if not drives[c].done))
+                    ahead = (c for c in rank[:k] if not drives[c].done and drives[c].room is None)
+                    self._control(d, frozenset(ahead))  # (a car making room is not waited for)
             w.step()
             steps += 1
             for t in w.drain_touches():
@@ -339,8 +341,6 @@ class Dispatcher:
         if d.ctl.leg != leg:
             d.best, d.since = math.inf, 0.0
         d.waited = d.ctl.waits != waits
-        if d.ctl.boxed * self.world.dt >= BOXED_S:
-            self._make_room(d)
         d.car.command(v, omega)
         press = self.world.pressed(d.car.rid)  # the touch sensor of a push the world cut short
         if press is not None and d.pressed is None:  # one push episode counts once
@@ -350,9 +350,10 @@ class Dispatcher:
                 d.robot_touches += 1
         d.pressed = press
 
-    def _make_room(self, d: _Drive) -> None:
-        """Boxed-in car d asks the arrived cars it (nearly) touches to make room (`dispatch_room`)."""
-        d.ctl.boxed, here = 0, _xy(d.est)
+    def _make_room(self, d: _Drive) -> bool:
+        """Stuck car d asks the arrived cars it (nearly) touches to make room (`dispatch_room`);
+        False when none can."""
+        d.asked, here, made = True, _xy(d.est), False
         for b, e in self._drives.items():
             near = math.dist(here, _xy(e.est)) < 2.0 * (self.radius + self.margin)
             if e.arrived and e.room is None and near and self._straight_clear(b, away_sign(e.est, here)):
@@ -360,10 +361,11 @@ class Dispatcher:
                 e.done = e.arrived = False
                 self.world.set_driven(b, True)
                 self._rooms.append((b, d.car.rid))
-                d.since = 0.0  # it waits for the room, it is not stuck
+                made = True
+        return made
 
     def _room_control(self, d: _Drive, room: MakeRoom) -> None:
-        """A car making room: out, hold until the boxed-in car has gone, back."""
+        """A car making room: out, hold until the stuck car has gone, back."""
         other = self._drives[room.for_car]
         gone = other.done or math.dist(_xy(other.est), _xy(room.home)) > room.reach + 2.0 * (
             self.radius + self.margin
@@ -399,6 +401,8 @@ class Dispatcher:
             d.since += dt
             if d.since > _STALL_S / 2 and d.replans < _REPLANS and self.params.route:
                 self._replan(d)
+            elif d.since > _STALL_S and not d.asked and self.params.route and self._make_room(d):
+                d.since, d.replans = 0.0, 0  # an arrived car beside it makes room: once more
             elif d.since > _STALL_S:  # no nearer for a long while: stuck on something
                 d.done, d.time_s = True, elapsed
                 d.why = f"no nearer for {_STALL_S:g} s (blocked)"

@@ -1,12 +1,14 @@
 """(beyond the thesis, whose cars ignore one another, 10.2) Making room: a car that has arrived
-and boxes in a car still on its way drives straight along its own axis away from it, waits
-until that car has gone, and drives straight back to where it stood.
+beside a car that is stuck drives straight along its own axis away from it, waits until that
+car has gone, and drives straight back to where it stood.
 
 A car boxed in between an obstacle and an arrived car has no stroke of a K-turn left
 (`CarFollower`: every stroke would bring it nearer to something); a trade of targets does not
-help when the arrived car stands behind it rather than on its way. A straight stroke out and
-the same stroke back leave the arrived car where it was (it steers straight before it moves,
-so out and back are one line). Odometry measures the stroke; the look ahead keeps it clear.
+help when the arrived car stands behind it rather than on its way. So a car that would give up
+(no nearer its waypoint for a long while, after its new routes and trades) first asks the
+arrived cars it touches, once. A straight stroke out and the same stroke back leave the arrived
+car where it was (it steers straight before it moves, so out and back are one line). Odometry
+measures the stroke; the look ahead keeps it clear.
 """
 
 from __future__ import annotations
@@ -18,9 +20,8 @@ from dataclasses import dataclass
 from swarmphys.algorithms.localisation import Pose
 from swarmphys.bodies.car import FrontWheeledCar
 
-__all__ = ["BOXED_S", "HOLD_S", "OUT", "MakeRoom", "away_sign"]
+__all__ = ["HOLD_S", "OUT", "MakeRoom", "away_sign"]
 
-BOXED_S = 0.5  # a car boxed in this long asks the arrived cars it touches to make room
 HOLD_S = 10.0  # a car making room waits at most this long for the other to go
 OUT = 3.0  # how far it drives out, in robot radii (its arrival tolerance is L = 1.5 R)
 _STRAIGHT = 1e-3  # steering (rad) below which a stroke counts as straight
@@ -55,7 +56,7 @@ class MakeRoom:
     def command(
         self, est: Pose, gamma: float, model: FrontWheeledCar, dt: float, clear: Clear, gone: bool
     ) -> tuple[float, float, bool]:
-        """(v, omega, home again) for this step. `gone`: the boxed-in car no longer needs the
+        """(v, omega, home again) for this step. `gone`: the stuck car no longer needs the
         room (it has left, or stopped)."""
         if abs(gamma) > _STRAIGHT:
             return 0.0, -gamma / dt, False  # straighten the wheels first: out and back on one line
