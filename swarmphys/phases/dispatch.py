@@ -275,8 +275,10 @@ class Dispatcher:
                     d.link_lost = True
                 if d.room is None:
                     self._check_done(d, w.time - t0, dt)
-                elif d.room.phase == "home":  # back where it stood: arrived again
-                    d.room, d.done, d.arrived, d.time_s = None, True, True, w.time - t0
+                elif d.room.phase in ("home", "blocked"):  # back where it stood, or not
+                    d.done, d.arrived, d.time_s = True, d.room.phase == "home", w.time - t0
+                    d.why = f"its way back blocked after making room for {d.room.for_car}"
+                    d.room = None
                     w.set_driven(r, False)
             self.episode.check_stop()
             if self.on_snapshot is not None and steps % self.every == 0:
@@ -289,6 +291,8 @@ class Dispatcher:
         for r, d in drives.items():
             if not d.done:
                 d.done, d.time_s = True, w.time - t0
+                if d.room is not None:
+                    d.why = f"time limit while making room for {d.room.for_car}"
             w.set_driven(r, False)
         return drives
 
@@ -352,12 +356,13 @@ class Dispatcher:
 
     def _make_room(self, d: _Drive) -> bool:
         """Stuck car d asks the arrived cars it (nearly) touches to make room (`dispatch_room`);
-        False when none can."""
+        False when none can (a car that cannot reverse never can: out or back is backward)."""
         d.asked, here, made = True, _xy(d.est), False
-        for b, e in self._drives.items():
+        for b, e in self._drives.items() if self.model.max_reverse > 0.0 else ():
+            sign = away_sign(e.est, here)
             near = math.dist(here, _xy(e.est)) < 2.0 * (self.radius + self.margin)
-            if e.arrived and e.room is None and near and self._straight_clear(b, away_sign(e.est, here)):
-                e.room = MakeRoom(d.car.rid, away_sign(e.est, here), e.est, OUT * self.radius)
+            if e.arrived and e.room is None and near and self._straight_clear(b, sign):
+                e.room = MakeRoom(d.car.rid, sign, e.est, OUT * self.radius)
                 e.done = e.arrived = False
                 self.world.set_driven(b, True)
                 self._rooms.append((b, d.car.rid))
@@ -365,18 +370,13 @@ class Dispatcher:
         return made
 
     def _room_control(self, d: _Drive, room: MakeRoom) -> None:
-        """A car making room: out, hold until the stuck car has gone, back."""
-        other = self._drives[room.for_car]
-        gone = other.done or math.dist(_xy(other.est), _xy(room.home)) > room.reach + 2.0 * (
-            self.radius + self.margin
-        )
-        rid = d.car.rid
-        v, omega, home = room.command(
-            d.est, d.car.gamma, self.model, self.world.dt, lambda s: self._straight_clear(rid, s), gone
-        )
-        if home:
-            room.phase = "home"
-        d.car.command(v, omega)
+        """A car making room: out, hold until the stuck car has gone (left its stroke and a car's
+        width with margins, or stopped), back."""
+        other, rid = self._drives[room.for_car], d.car.rid
+        away = math.dist(_xy(other.est), _xy(room.home)) - room.reach
+        gone = other.done or away > 2.0 * (self.radius + self.margin)
+        clear = lambda s: self._straight_clear(rid, s)  # noqa: E731
+        d.car.command(*room.command(d.est, d.car.gamma, self.model, self.world.dt, clear, gone))
 
     def _straight_clear(self, rid: int, sign: float) -> bool:
         """Is the way clear for car rid driving straight (+1 forward, -1 back), by its look?"""

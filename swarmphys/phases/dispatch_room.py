@@ -8,7 +8,8 @@ help when the arrived car stands behind it rather than on its way. So a car that
 (no nearer its waypoint for a long while, after its new routes and trades) first asks the
 arrived cars it touches, once. A straight stroke out and the same stroke back leave the arrived
 car where it was (it steers straight before it moves, so out and back are one line). Odometry
-measures the stroke; the look ahead keeps it clear.
+measures the stroke; the look ahead keeps it clear (a way back that stays taken ends it where it
+stands, said in `unreached`).
 """
 
 from __future__ import annotations
@@ -39,14 +40,14 @@ def away_sign(pose: Pose, other: tuple[float, float]) -> float:
 class MakeRoom:
     """An arrived car making room for car `for_car`: out `reach` metres along its own axis
     (`sign` +1 forward, -1 backward) from `home` (its pose estimate where it stood), then
-    holding, then back."""
+    holding, then back. Only a car that can drive both ways makes room."""
 
     for_car: int
     sign: float
     home: Pose
     reach: float
-    phase: str = "out"  # "out", "hold", "back"
-    held: float = 0.0
+    phase: str = "out"  # "out", "hold", "back"; then "home" (back where it stood) or "blocked"
+    held: float = 0.0  # seconds held out, and then seconds the way back was taken
 
     def along(self, est: Pose) -> float:
         """How far out it stands along its stroke (odometry)."""
@@ -55,25 +56,30 @@ class MakeRoom:
 
     def command(
         self, est: Pose, gamma: float, model: FrontWheeledCar, dt: float, clear: Clear, gone: bool
-    ) -> tuple[float, float, bool]:
-        """(v, omega, home again) for this step. `gone`: the stuck car no longer needs the
-        room (it has left, or stopped)."""
+    ) -> tuple[float, float]:
+        """(v, omega) for this step; `phase` says when it is over ("home", or "blocked": the way
+        back stayed taken for HOLD_S). `gone`: the stuck car no longer needs the room (it has
+        left, or stopped)."""
         if abs(gamma) > _STRAIGHT:
-            return 0.0, -gamma / dt, False  # straighten the wheels first: out and back on one line
+            return 0.0, -gamma / dt  # straighten the wheels first: out and back on one line
         s = self.along(est)
         out = 0.5 * (model.max_speed if self.sign > 0 else model.max_reverse)
         back = 0.5 * (model.max_reverse if self.sign > 0 else model.max_speed)
         if self.phase == "out":
-            if s < self.reach and out > 0.0 and clear(self.sign):
-                return self.sign * out, 0.0, False
+            if s < self.reach and not gone and clear(self.sign):
+                return self.sign * out, 0.0
             self.phase = "hold"
         if self.phase == "hold":
             self.held += dt
             if not gone and self.held < HOLD_S:
-                return 0.0, 0.0, False
-            self.phase = "back"
+                return 0.0, 0.0
+            self.phase, self.held = "back", 0.0
         if s <= 1e-9:  # (odometry's rounding: the last stroke ends it exactly)
-            return 0.0, 0.0, True
-        if back > 0.0 and clear(-self.sign):
-            return -self.sign * min(back, s / dt), 0.0, False
-        return 0.0, 0.0, False  # the way back is taken for now: wait
+            self.phase = "home"
+        elif clear(-self.sign):
+            return -self.sign * min(back, s / dt), 0.0
+        else:  # the way back is taken for now: wait, at most HOLD_S
+            self.held += dt
+            if self.held >= HOLD_S:
+                self.phase = "blocked"
+        return 0.0, 0.0

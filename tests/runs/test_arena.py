@@ -3,6 +3,7 @@ grid, one fire between pillars, every car checked against the geometry of the pi
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -74,3 +75,12 @@ def test_a_car_boxed_in_by_a_pillar_and_an_arrived_car_gets_room_and_all_arrive(
         assert maker != boxed and e["reached"][str(maker)] and e["reached"][str(boxed)]
     assert sum(e["robot_touches"].values()) == 0
     _all_arrive(e, scn.obstacles)
+
+
+def test_a_car_that_cannot_reverse_is_never_asked_to_make_room(arena) -> None:  # type: ignore[no-untyped-def]
+    """Catches a car sent out on a stroke it cannot drive back (max_reverse 0: out or back is
+    backward), which would leave it off its spot for good."""
+    scn = arena.with_overrides(events=[EventSpec((2.9, 2.1), lam=2.0, threshold=0.1)])
+    scn = dataclasses.replace(scn, dispatch=dataclasses.replace(scn.dispatch, max_reverse=0.0))
+    (e,) = run_coverage(scn).dispatch["events"]
+    assert e["status"] == "dispatched" and e["made_room"] == []
