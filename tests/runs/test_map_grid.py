@@ -15,7 +15,9 @@ from swarmphys import import_map, load_scenario, run_coverage
 from swarmphys.analysis.grid import grid_check, read_grid
 from swarmphys.scenario.spec import Scenario
 
-pytestmark = pytest.mark.slow
+# Whole runs of the largest real maps take a minute or more on a loaded 2-core machine (intel-lab
+# 67-77 s measured): the 120 s limit of the rest of the suite is for hangs, not for these.
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(600)]
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 SHARED = ROOT.parent / "shared" / "real-maps"
