@@ -88,6 +88,9 @@ def main() -> None:
                     " ".join(str(m["steps"]) for m in ms),
                     f"{steps:.1f}",
                     f"{steps / ref:.2f}",
+                    f"{_mean(ms, 'first_drives'):.1f}",
+                    f"{_mean(ms, 'second_chance_steps'):.1f}",
+                    f"{_mean(ms, 'second_chance_drives'):.1f}",
                     " ".join(str(m["placement_rounds"]) for m in ms),
                     f"{_mean(ms, 'robots'):.1f}",
                     f"{_mean(ms, 'removed'):.1f}",
@@ -100,7 +103,8 @@ def main() -> None:
                 )
             )
     print(f"S_3, seeds {list(seeds)} (thesis: 86 steps with one base, 52 with two: 0.60)\n")
-    header = ["rules", "sources", "steps per seed", "steps mean", "vs one base", "placing steps per seed"]
+    header = ["rules", "sources", "steps per seed", "steps mean", "vs one base", "first drives"]
+    header += ["second-chance steps", "second-chance drives", "placing steps per seed"]
     header += ["robots", "removed", "coverage per seed", "complete", "shared steps per seed"]
     print(table([*header, "drive gap min", "push gap min", "retracted per seed"], rows))
     rows = []

@@ -59,6 +59,7 @@ class ExpansionPlanner(SlotNetwork):
         # second chances whose drive met another of its step, or whose push could not run: they
         # lead a step of second chances, never join one as an extra (`_more_second_chances`)
         self.deferred: set[Item] = set()
+        self.put_off = 0  # drives of second chances judged at a later step instead (`defer`)
         self._gap_dirty: set[int] = set()  # slots whose gap probes may have changed
         self.cycle = 0
         self.tol = angle_tol  # angles closer than this to 0 or pi are degenerate (noisy bearings)
@@ -291,6 +292,7 @@ class ExpansionPlanner(SlotNetwork):
         if item in self.deferred:
             return False
         self.deferred.add(item)
+        self.put_off += 1
         self._push_later(item)
         return True
 

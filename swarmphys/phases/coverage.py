@@ -105,6 +105,9 @@ class CoveragePhase:
         self.computing_log: list[int] = []  # robots that took part in the computation, per cycle
         self.cycle_log: list[tuple[int, int]] = []  # (physics steps at its end, robots placed), per cycle
         self.placement_rounds = 0  # deployment steps that placed at least one robot
+        self.first_drives = 0  # test drives of items' first tries (and of tries from the other end)
+        self.second_chance_drives = 0  # wall-following drives of second chances
+        self.second_chance_steps = 0  # deployment steps of second chances only
         self.live = LiveCoverage(ep, live_coverage)
         self.controller = Controller(ep.world, disc, scn.robot.visibility, hook=self._after_step)
         homing = None
@@ -179,6 +182,7 @@ class CoveragePhase:
             )
             if why is not None:
                 return False, why
+            self._count(exps)
             placed = self.deployment.round(exps)
             if placed:
                 self.placement_rounds += 1
@@ -193,6 +197,13 @@ class CoveragePhase:
                 progress(slots, fence)
             if slots >= growth_from and fence > GROWTH_PER_SLOT * slots:
                 return False, self._why_growing(slots, fence)
+
+    def _count(self, exps: list) -> None:
+        """A step's drives by kind: first tries, and second chances (`follow` set)."""
+        chances = sum(1 for e in exps if e.follow)
+        self.first_drives += len(exps) - chances
+        self.second_chance_drives += chances
+        self.second_chance_steps += chances == len(exps)
 
     def _next_round(self) -> list:
         """The next deployment step's expansions, after the periodic whole-graph check; none
@@ -384,6 +395,10 @@ def _metrics(
         "physics_steps": ep.world.steps,
         "drives_rejected": phase.deployment.rejected,
         "second_chances_screened": planner.screened,
+        "first_drives": phase.first_drives,
+        "second_chance_drives": phase.second_chance_drives,
+        "second_chance_steps": phase.second_chance_steps,
+        "second_chances_deferred": planner.put_off,
     }
 
 

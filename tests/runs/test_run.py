@@ -340,3 +340,24 @@ def test_the_certificate_is_claimed_only_where_coverage_is_measured_complete(nam
         assert m["complete"] and covered >= 0.99, (name, covered)
     if not m["complete"]:
         assert "no certificate" in clause
+
+
+@pytest.mark.parametrize("name", ["rect-25x20", "sim_006", "s3"])
+def test_every_drive_is_counted_once_as_a_first_try_or_a_second_chance(name: str) -> None:
+    """Mistake caught: a drive counted twice, or a step of second chances counted as first drives
+    (what the S_3 table splits its steps by). Every drive placed a robot, was rejected, was put
+    off to a later step (a second chance that met another driver of its step, or a second robot
+    from one base in a step), or (several base stations) was accepted and taken back; a step of
+    second chances holds at least one of them; with second chances off there are none."""
+    m = cached_run(name).metrics
+    placed = m["deployed"] - len(load_scenario(name).base_stations)
+    drives = m["drives_rejected"] + placed + m.get("retracted", 0) + m["second_chances_deferred"]
+    assert m["first_drives"] + m["second_chance_drives"] == drives
+    assert 0 < m["second_chance_steps"] <= m["second_chance_drives"]
+    bases = len(load_scenario(name).base_stations)  # (first drives: at most one a base a step)
+    assert m["second_chance_steps"] + math.ceil(m["first_drives"] / bases) <= m["steps"]
+    off = run_coverage(load_scenario(name, second_chances=False)).metrics
+    assert off["second_chance_drives"] == off["second_chance_steps"] == 0
+    assert off["first_drives"] == off["drives_rejected"] + off["deployed"] - len(
+        load_scenario(name).base_stations
+    )
