@@ -22,7 +22,7 @@ from swarmphys.bodies.car import CarState, FrontWheeledCar
 from swarmphys.control.car_law import LawParams, Odometry, control
 from swarmphys.scenario.spec import DispatchParams
 
-__all__ = ["CarFollower", "Look", "car_model", "law_params"]
+__all__ = ["CarFollower", "Look", "car_model", "law_params", "least_gap"]
 
 Point = tuple[float, float]
 Look = Callable[[Sequence[Point]], float]  # smallest gap along points in the car's own frame
@@ -38,6 +38,12 @@ def car_model(radius: float, d: DispatchParams) -> FrontWheeledCar:
         max_speed=d.max_speed,
         max_reverse=d.max_reverse,
     )
+
+
+def least_gap(look: Look, margin: float, wheelbase: float) -> float:
+    """The smallest gap a path may keep by `look`: the margin, or the gap the car already has
+    where that is less (it may not get closer than it is), less a hair of rounding."""
+    return min(margin, look([(0.0, 0.0)])) - 1e-3 * wheelbase
 
 
 def law_params(model: FrontWheeledCar, d: DispatchParams) -> LawParams:
@@ -116,7 +122,7 @@ class CarFollower:
         self.near_time = self.near_time + self.dt if near else 0.0
         if self.stroke == 0 and self.near_time > 3.0 * math.pi * m.min_turn_radius / m.max_speed:
             self.stroke, self.strokes, self.near_time = -1, self.strokes + 1, 0.0
-        need = -math.inf if look is None else min(self.margin, look([(0.0, 0.0)])) - 1e-3 * m.wheelbase
+        need = -math.inf if look is None else least_gap(look, self.margin, m.wheelbase)
 
         def safe(speed: float, steer_goal: float, horizon: float) -> bool:
             return (
@@ -129,7 +135,7 @@ class CarFollower:
             self.stroke, self.strokes = -self.stroke, self.strokes + 1
         if not law_ok and look_past is not None and not pressed:
             ahead = self._predict(gamma, steer_goal, v, self.horizon)
-            if look_past(ahead) >= min(self.margin, look_past([(0.0, 0.0)])) - 1e-3 * m.wheelbase:
+            if look_past(ahead) >= least_gap(look_past, self.margin, m.wheelbase):
                 self.waits += 1
                 return 0.0, omega  # only a car with the right of way is in the way: wait for it
         if self.stroke != 0 and abs(dtheta) < self.face and law_ok:

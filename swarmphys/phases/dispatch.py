@@ -31,7 +31,7 @@ from swarmphys.algorithms.localisation import Localisation, Pose, compose, inver
 from swarmphys.algorithms.roadmap import Roadmap
 from swarmphys.algorithms.targets import min_radius
 from swarmphys.bodies.car import Car
-from swarmphys.control.car_follow import CarFollower, Look, car_model, law_params
+from swarmphys.control.car_follow import CarFollower, Look, car_model, law_params, least_gap
 from swarmphys.control.car_law import Odometry
 from swarmphys.control.rules import progressed
 from swarmphys.phases.dispatch_plan import RoutePlanner, to_world
@@ -382,7 +382,7 @@ class Dispatcher:
         """Is the way clear for car rid driving straight (+1 forward, -1 back), by its look?"""
         look = self._look(rid)
         pts = [(sign * k * 0.5 * self.radius, 0.0) for k in (1, 2)]
-        return look(pts) >= min(self.margin, look([(0.0, 0.0)])) - 1e-3 * self.model.wheelbase
+        return look(pts) >= least_gap(look, self.margin, self.model.wheelbase)
 
     def _odometry(self, d: _Drive, dt: float) -> None:
         """The pose estimate: the localised start composed with the body's motion since (7.5: no slip)."""
