@@ -5,6 +5,7 @@ Fig. 10.1 and beside the pillar of Fig. 10.5, and localisation error against sen
     .venv/bin/python benchmarks/dispatch.py --groups   # only the group-size table
     .venv/bin/python benchmarks/dispatch.py --noise --seeds 10
     .venv/bin/python benchmarks/dispatch.py --arena    # only the pillared arena, about a minute
+    .venv/bin/python benchmarks/dispatch.py --arena --seed 3   # on the network of coverage seed 3
 
 Table 1 runs the bundled scenarios `event-25x20` and `event-pillar` with [dispatch] max_robots
 = M, under both coverage rule sets, with routing (ours) and, for the pillar, without it (the
@@ -96,13 +97,15 @@ def noise(seeds: int) -> str:
 ARENA_FIRE = {"lam": 2.0, "threshold": 0.1}  # support radius 1.05 m: about six robots sense it
 
 
-def arena() -> str:
-    """Table 3: every car of each of the arena's ten fires, reached or not, and why not."""
+def arena(seed: int = 1) -> str:
+    """Table 3: every car of each of the arena's ten fires, reached or not, and why not, on the
+    network coverage seed `seed` leaves."""
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
         made = import_map(pillared_arena(Path(tmp)), radius=0.105, visibility=1.0)
     base = made.scenario
+    base = replace(base, coverage=replace(base.coverage, seed=seed))
     lines = [
         f"(pillar vertices: {', '.join(str(len(o)) for o in base.obstacles)})",
         "",
@@ -137,9 +140,10 @@ def main() -> int:
     ap.add_argument("--noise", action="store_true", help="only the noise table")
     ap.add_argument("--arena", action="store_true", help="only the pillared arena's table")
     ap.add_argument("--seeds", type=int, default=10, help="seeds per noise level (default 10)")
+    ap.add_argument("--seed", type=int, default=1, help="the arena's coverage seed (default 1)")
     a = ap.parse_args()
     if a.arena:
-        print(arena())
+        print(arena(a.seed))
         return 0
     both = not (a.groups or a.noise)
     t0 = time.perf_counter()
