@@ -328,7 +328,7 @@ class Deployment:
         if from_base:  # it goes back into its base station (the base robot stands there)
             ep.unspawn(driver)
             return True
-        if self.homes(path):
+        if self.homes(driver):
             assert self.homing is not None
             back = self.homing.go_back(driver, self._drivers)
         else:
@@ -346,15 +346,19 @@ class Deployment:
         self.perception.observe([slot])
         return True
 
-    def homes(self, path: tuple[Point, ...]) -> bool:
-        """Does a rejected driver whose drive went along `path` go back by homing on bearings
-        (the homing motion, a drive that followed no wall)?"""
-        return self.homing is not None and len(path) <= 2
+    def homes(self, driver: int) -> bool:
+        """Does a rejected driver go back by homing on bearings? Under the homing motion, after a
+        guided test drive (odometry kept its way). A second chance's wall-following drive runs on
+        the controller and goes back the way it recorded, even when it touched no wall: homing
+        back from it would start from no displacement, and "arrive" where it stands."""
+        return self.homing is not None and self.homing.has_way_back(driver)
 
     def note_follow(self, driver: int) -> None:
-        """(homing) A second chance begins: the push that refills its slot reads where it left."""
+        """(homing) A second chance begins: the push that refills its slot reads where it left;
+        the way of the driver's last guided drive is no longer its way back."""
         if self.homing is not None:
             self.homing.note_start(driver)
+            self.homing.forget_way(driver)
 
     # -- the push (7.3, 8.1.4) ----------------------------------------------------------------
     def settle(self, placed: list[Placed]) -> None:

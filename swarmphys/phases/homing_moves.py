@@ -94,6 +94,7 @@ class HomingMoves:
     def test_drive(self, exp: Expansion, driver: int, keep_all: bool, from_base: bool) -> DriveResult:
         """Steer the test drive by the planner's bearings and the driver's camera (`guided`)."""
         ep = self.episode
+        self.forget_way(driver)  # a drive that cannot set off has no way back
         role = exp.path[-1]
         robot_of = {s: ep.robot_at[s] for s in (*exp.keep, *_slots(exp)) if s in ep.robot_at}
         robot_of[role] = ep.robot_at[role] if from_base else driver
@@ -109,6 +110,14 @@ class HomingMoves:
         except KeyError:  # it does not see a robot its drive is defined by (a link the planner
             return DriveResult(DriveStatus.STUCK, 0.0, ())  # still has): it cannot set off
         return guided_drive(self.homing, driver, brief, own, keep_all, leaving=from_base)
+
+    def has_way_back(self, driver: int) -> bool:
+        """Did the driver's last drive go by homing, so that odometry kept its way back?"""
+        return driver in self.homing.last_displacement
+
+    def forget_way(self, driver: int) -> None:
+        """A new drive begins: the way of the driver's last one is not its way back."""
+        self.homing.last_displacement.pop(driver, None)
 
     def go_back(self, driver: int, moved: Collection[int] = ()) -> bool:
         """A rejected driver returns to where it set off: back along its way by odometry, then

@@ -64,3 +64,21 @@ def test_a_homing_run_that_places_no_robot_reports_no_placement_error() -> None:
     assert not m["complete"] and m["robots"] == 1
     assert m["placements_measured"] == 0
     assert m["placement_error_mean"] == 0.0 and m["placement_error_max"] == 0.0
+
+
+def test_a_second_chance_driver_sent_back_returns_to_its_slot() -> None:
+    """Catches a rejected wall-following drive (a second chance, driven by the controller even
+    under homing) sent home by homing: with no guided way to undo it starts from no
+    displacement and "arrives" where it stands, a slot's robot left metres from its slot (one
+    on ipa-apartment stood 1.25 m off and broke the next push along it)."""
+    sim = _hall()
+    ep, dep, moves = sim.episode, sim.deployment, sim.deployment.homing
+    assert moves is not None
+    slot, rid = _place(sim, (3.0, 3.0))
+    moves.homing.last_displacement[rid] = (1.0, 0.0)  # an earlier guided drive's way
+    dep.note_follow(rid)  # its second chance begins ...
+    assert not dep.homes(rid)
+    assert sim.controller.move_all({rid: (4.5, 3.0)})[rid]  # ... drives 1.5 m, and is rejected
+    assert dep.go_back(rid, slot, False, ((3.0, 3.0), (4.5, 3.0)), stay=True)
+    assert math.dist(ep.world.position(rid), (3.0, 3.0)) < 0.05
+    assert ep.slot_pos[slot] == (3.0, 3.0)
