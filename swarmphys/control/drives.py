@@ -23,7 +23,7 @@ from swarmphys.control.group import move_all
 from swarmphys.control.mover import Mover, StepHook
 from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.control.routes import drive_route
-from swarmphys.control.rules import CONVEX_TURN, FOLLOW_BUDGET_FACTOR, GIVE_UP
+from swarmphys.control.rules import CONVEX_TURN, FOLLOW_BUDGET_FACTOR, GIVE_UP, GRAZE
 from swarmphys.control.straight import drive_straight
 from swarmphys.control.wall_follow import WallFollower, run_together
 from swarmphys.world.physics import World
@@ -141,7 +141,7 @@ class Controller(Mover):
             targets = {}
             for rid in going:
                 here, k = w.position(rid), at[rid]
-                at[rid] = next((j for j in range(k) if w.clear_path(rid, here, paths[rid][j])), k - 1)
+                at[rid] = next((j for j in range(k) if w.clear_path(rid, here, paths[rid][j], GRAZE)), k - 1)
                 targets[rid] = paths[rid][at[rid]]
             for rid, ok in self.move_all(targets).items():
                 if not ok and math.dist(w.position(rid), targets[rid]) > self.robot.radius:

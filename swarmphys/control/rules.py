@@ -16,6 +16,7 @@ __all__ = [
     "BUDGET_FACTOR",
     "CONVEX_TURN",
     "FOLLOW_BUDGET_FACTOR",
+    "GRAZE",
     "GIVE_UP",
     "PROGRESS_GAIN",
     "PUSH_STALL_STEPS",
@@ -63,6 +64,11 @@ WALL_REACH = 0.5  # (R) the walls within this of contact are the ones it follows
 WALL_PRESS = 0.5  # share of its speed it presses into the wall while it slides along it
 STILL = 0.02  # (R) a wall follower's step shorter than this is no motion at all
 WEDGED_STEPS = 15  # a wall follower that made no motion for more steps than this is wedged
+# (R) a way back may cut straight to an earlier point of the way when a disc this much thinner
+# than the sweep clears the line: a wall follower ends at the sweep's distance from the wall it
+# slid along (to a rounding error), and a swept query from a point in contact meets that wall at
+# once, whichever way it leads; the way back then stopped at every way point (R apart).
+GRAZE = 0.03
 
 # -- step budgets -----------------------------------------------------------------------------
 BUDGET_FACTOR = 3  # a drive gets this many times the steps a straight full-speed drive needs

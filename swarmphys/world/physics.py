@@ -332,10 +332,13 @@ class World:
                 out.append(h.shape.robot_id)
         return out
 
-    def clear_path(self, rid: int, a: Point, b: Point) -> bool:
-        """Could robot rid's disc sweep straight from a to b without touching a wall or a body?"""
+    def clear_path(self, rid: int, a: Point, b: Point, graze: float = 0.0) -> bool:
+        """Could robot rid's disc sweep straight from a to b without touching a wall or a body?
+        With `graze` (times R) it may come that much closer: a robot that slid along a wall stands
+        at the sweep's distance from it, and a sweep from there meets it at once, even away."""
         flt = next(iter(self._bodies[rid].shapes)).filter
-        return self.space.segment_query_first(a, b, self._sweep_radius, flt) is None
+        radius = self._sweep_radius - graze * self.radius
+        return self.space.segment_query_first(a, b, radius, flt) is None
 
     def squeezed(self, rid: int, margin: float = 0.05) -> bool:
         """Does rid touch walls on opposite sides (normals more than 120 deg apart)? Then it is in

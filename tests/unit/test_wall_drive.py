@@ -436,3 +436,22 @@ def test_a_deferred_second_chance_waits_once_and_then_leads_a_step() -> None:
         for e in step:
             p.reject(e.item, Outcome("stuck", True, stalled=True))
     assert firsts.count(later) == 1 and later in p.closed
+
+
+@pytest.mark.parametrize("x0", [3.0 + 1.37 * k for k in range(12)])
+def test_the_way_back_from_a_wall_is_one_straight_leg(x0: float) -> None:
+    """Mistake caught: a way back that cannot cut straight to its start from where it slid along a
+    wall (it stands at the sweep's distance from the wall, to a rounding error, and a sweep from
+    a point in contact meets the wall at once even leading away) stops at every way point, R
+    apart: up to three times the steps (at 4 of these 12 places along the wall)."""
+    r, rv = 0.25, 5.0
+    w = World([((0.0, 0.0), (100.0, 0.0))], r)
+    w.add_robot(1, *DiscRobot(r).build((x0, 3.4), 0.0))
+    ctl = Controller(w, DiscRobot(r), rv)
+    res = ctl.wall_drive(1, (x0 + 0.5, -3.0), [], hand=1)  # stalls at the wall, follows it, gives up
+    assert res.status == "stuck" and res.walled and len(res.path) > 10
+    end, start, steps0 = w.position(1), res.path[0], w.steps
+    assert ctl.retrace(1, res.path)
+    assert math.dist(w.position(1), start) <= ctl.tolerance
+    straight = math.dist(end, start) / (ctl.robot.max_speed(w.dt) * w.dt)  # at full speed
+    assert w.steps - steps0 <= straight + 3  # (it slows down for the last step or two)
