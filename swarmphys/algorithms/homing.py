@@ -24,6 +24,7 @@ __all__ = [
     "frame_rotation",
     "homing_velocity",
     "in_frame",
+    "side_by_sines",
     "unit",
 ]
 
@@ -80,3 +81,15 @@ def bearing_error(current: Mapping[int, float], desired: Mapping[int, float]) ->
     none is shared."""
     errs = [abs(wrap_angle(a - desired[k])) for k, a in current.items() if k in desired]
     return sum(errs) / len(errs) if errs else math.inf
+
+
+def side_by_sines(at_a: float, at_b: float, side_ak: float) -> float | None:
+    """Triangle a-b-k from its angles at a and at b (each the difference of two bearings its
+    robot measured) and the side a-k: the side a-b by the law of sines, |ab| / sin k =
+    |ak| / sin b. None when the triangle is too flat for that (an angle at b or k within
+    MIN_SPREAD of 0 or pi: the ratio of sines multiplies the bearings' errors)."""
+    at_k = math.pi - at_a - at_b
+    s = math.sin(MIN_SPREAD)
+    if min(at_a, at_b, at_k) <= 0.0 or math.sin(at_b) < s or math.sin(at_k) < s:
+        return None
+    return side_ak * math.sin(at_k) / math.sin(at_b)

@@ -13,10 +13,12 @@ the state's bookkeeping, never to steer.
 from __future__ import annotations
 
 import math
+import statistics
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
-from swarmphys.algorithms.homing import frame_rotation, in_frame
+from swarmphys.algorithms.angles import wrap_angle
+from swarmphys.algorithms.homing import frame_rotation, in_frame, side_by_sines
 from swarmphys.algorithms.items import Expansion
 from swarmphys.control.guided import FRAME, brief_for, guided_drive
 from swarmphys.control.homing import Homing, HomingEnd, HomingGoal
@@ -148,7 +150,7 @@ class HomingMoves:
         goals: dict[int, HomingGoal] = {}
         for r, d, f in zip(movers, dest, froms, strict=True):
             q = ahead[d]
-            goal = self._goal(r, q, moving | {r, q}, self.lengths.get(frozenset((f, d))))
+            goal = self._goal(r, q, moving | {r, q}, self._link_length(r, q, f, d))
             if goal is None:
                 self.lost += 1
             else:
@@ -161,7 +163,8 @@ class HomingMoves:
         self._reconnect(movers, dest, froms, ahead, ends)
         for r, d, f in zip(movers, dest, froms, strict=True):
             self.dead_reckoned += not ends[r].by_landmarks
-            if ends[r].arrived:
+            # dead reckoning on the nominal link measures nothing: it drove the length it assumed
+            if ends[r].arrived and (ends[r].by_landmarks or goals[r].length is not None):
                 self.lengths[frozenset((f, d))] = ends[r].travelled
             self.errors.append(math.dist(ep.world.position(r), truth[r]))
         self.starts.clear()
@@ -191,6 +194,31 @@ class HomingMoves:
                 continue
             self.reconnected += 1
             self.homing.back_until(r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.reach)
+
+    def _link_length(self, r: int, q: int, f: int, d: int) -> float | None:
+        """The length of link f-d that mover r (in f) drives to predecessor q's slot d: as odometry
+        last measured it, or else from a triangle r-q-k whose other side k-f or k-d odometry
+        measured, its angles at r and q from their bearings (law of sines; the median of every
+        such triangle not too flat). None when neither is known: the nominal link is assumed."""
+        known = self.lengths.get(frozenset((f, d)))
+        if known is not None or q in self.starts:
+            return known
+        mine, theirs = self._view(r), self._view(q)
+        if q not in mine or r not in theirs:
+            return None
+        estimates = []
+        for k in sorted((set(mine) & set(theirs)) - {r, q}):
+            sk = self.episode.slot_of.get(k)
+            if sk is None:
+                continue
+            at_r = abs(wrap_angle(mine[q] - mine[k]))
+            at_q = abs(wrap_angle(theirs[r] - theirs[k]))
+            for side, near, far in ((frozenset((f, sk)), at_r, at_q), (frozenset((d, sk)), at_q, at_r)):
+                if side in self.lengths:
+                    est = side_by_sines(near, far, self.lengths[side])
+                    if est is not None:
+                        estimates.append(est)
+        return statistics.median(estimates) if estimates else None
 
     def _goal(self, r: int, q: int, exclude: set[int], length: float | None) -> HomingGoal | None:
         """Mover r's goal: predecessor q's view (now, or when it set off as a driver), turned

@@ -15,7 +15,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import swarmphys
-from swarmphys.algorithms.homing import determined, frame_rotation, homing_velocity, in_frame
+from swarmphys.algorithms.homing import (
+    MIN_SPREAD,
+    determined,
+    frame_rotation,
+    homing_velocity,
+    in_frame,
+    side_by_sines,
+)
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control import guided, homing
 from swarmphys.control.guided import triangulate
@@ -303,3 +310,34 @@ def test_the_first_homing_step_is_the_error_times_half_r_v_times_one_and_a_quart
     assert end.arrived and end.by_landmarks
     assert math.dist(steps[0], start) == pytest.approx(first, rel=1e-6)
     assert math.dist(steps[0], (0.0, 0.0)) < math.dist(start, (0.0, 0.0))  # toward the goal
+
+
+_coord = st.floats(-5.0, 5.0, allow_nan=False)
+
+
+@settings(max_examples=200, deadline=None)
+@given(_coord, _coord, _coord, _coord, _coord, _coord)
+def test_a_link_from_a_triangle_with_a_known_side_is_its_true_length(
+    ax: float, ay: float, bx: float, by: float, kx: float, ky: float
+) -> None:
+    """Catches the law of sines applied to the wrong angle (the side a-b is opposite the angle
+    at k, the known side a-k opposite the angle at b): from the angles two robots measure
+    between each other and a third robot, and one side, the link comes out true; a triangle
+    too flat to say (an angle at b or k within MIN_SPREAD of 0 or pi) gives None."""
+    a, b, k = (ax, ay), (bx, by), (kx, ky)
+    ab, ak, bk = math.dist(a, b), math.dist(a, k), math.dist(b, k)
+    if min(ab, ak, bk) < 0.1:
+        return
+
+    def angle(p: tuple[float, float], u: tuple[float, float], v: tuple[float, float]) -> float:
+        t1 = math.atan2(u[1] - p[1], u[0] - p[0])
+        t2 = math.atan2(v[1] - p[1], v[0] - p[0])
+        return abs(math.remainder(t1 - t2, 2 * math.pi))
+
+    at_a, at_b, at_k = angle(a, b, k), angle(b, a, k), angle(k, a, b)
+    got = side_by_sines(at_a, at_b, ak)
+    flat = min(math.sin(at_b), math.sin(at_k)) < math.sin(MIN_SPREAD)
+    if flat:
+        assert got is None
+    else:
+        assert got == pytest.approx(ab, rel=1e-6)
