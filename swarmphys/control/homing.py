@@ -163,14 +163,28 @@ class Homing(Mover):
         self.odometry.stop(rid)
         return HomingEnd(arrived, tr.by_landmarks, math.hypot(dx, dy), (c * dx + s * dy, -s * dx + c * dy))
 
-    def back_until(self, rid: int, way: Vector, watch: Collection[int], margin: float) -> bool:
+    def back_until(
+        self, rid: int, way: Vector, watch: Collection[int], margin: float, undo: bool = False
+    ) -> bool:
         """Drive back along `way` (its last displacement, own frame) by odometry until the camera
         sees one of `watch`, then `margin` further (not past where the way began), so that the
-        link it found is not on the edge of sight. True when it sees one of them."""
+        link it found is not on the edge of sight. True when it sees one of them; with `undo`, a
+        robot that never does drives forward again to where it began backing off (it left a
+        place it knew for one that only the lost robot could have made good)."""
         length = math.hypot(*way)
         if length <= 0.0:
             return bool(self.camera.look(rid, watch).bearings)
         u = (-way[0] / length, -way[1] / length)
+        back = self._drive_by(rid, u, length, watch, margin)
+        found = bool(self.camera.look(rid, watch).bearings)
+        if not found and undo and math.hypot(*back) > 0.0:
+            gone = math.hypot(*back)
+            self._drive_by(rid, (-back[0] / gone, -back[1] / gone), gone, (), 0.0)
+        return found
+
+    def _drive_by(self, rid: int, u: Vector, length: float, watch: Collection[int], margin: float) -> Vector:
+        """Drive `length` along unit vector u (own frame) by odometry, stopping `margin` after the
+        camera first sees one of `watch` (never, when it is empty); the displacement it made."""
         speed = self.robot.max_speed(self.world.dt)
         self.world.set_driven(rid, True)
         self.odometry.start(rid)
@@ -178,7 +192,7 @@ class Homing(Mover):
         for _ in range(self.budget(length)):
             dx, dy = self.odometry.displacement(rid)
             gone = dx * u[0] + dy * u[1]
-            if goal == length and self.camera.look(rid, watch).bearings:
+            if watch and goal == length and self.camera.look(rid, watch).bearings:
                 goal = min(length, gone + margin)
             left = goal - gone
             progress.update(left)
@@ -190,10 +204,11 @@ class Homing(Mover):
                 self._round_body(rid, v)
             self.step()
             self.odometry.update(rid)
+        moved = self.odometry.displacement(rid)
         self.world.set_driven(rid, False)
         self.odometry.stop(rid)
         self.world.drain_touches()
-        return bool(self.camera.look(rid, watch).bearings)
+        return moved
 
     def _command(self, rid: int, tr: _Track) -> bool | None:
         """This step's wheel command for one mover; True / False when its homing is over

@@ -21,6 +21,7 @@ from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, Outcome
 from swarmphys.analysis.footprints import Footprints
 from swarmphys.control.drives import Controller
 from swarmphys.control.result import DriveResult, DriveStatus
+from swarmphys.phases import reconnect
 from swarmphys.phases.episode import Episode
 from swarmphys.phases.homing_moves import HomingMoves
 from swarmphys.phases.live import LiveCoverage
@@ -375,73 +376,20 @@ class Deployment:
         ep.just_placed = placed[-1].driver
         self.perception.observe(changed)
         for p in placed:
-            if len(p.path) > 2 and p.slot not in self.planner.hop and p.slot in ep.robot_at:
-                self._reconnect(p)
+            if p.slot in self.planner.hop or p.slot not in ep.robot_at:
+                continue
+            if len(p.path) > 2:
+                reconnect.follower(self, p)
+            elif self.homing is not None and self.homing.has_way_back(p.driver):
+                reconnect.guided(self, p, self.homing)
         self.live.track(changed)
         for p in placed:
             if p.outcome.wall_touches and self.planner.rules == "thesis":
                 self.planner.record_walls(p.slot, p.outcome.wall_touches)
 
-    def _reconnect(self, p: Placed) -> None:
-        """A wall follower placed where its last link was to the slot it left sees nobody if the
-        push could not refill that slot where it was (the mover went round a corner and got
-        stuck): it drives back along its way (odometry) until it sees a robot of the network
-        again, and its slot is where it stops."""
-        ep = self.episode
-        rid, hop = p.driver, self.planner.hop
-        ep.moving = {rid}
-        for q in reversed(p.path[:-1]):
-            if any(ep.slot_of.get(o) in hop for o in ep.camera.neighbours(rid)):
-                break
-            self.controller.move_all({rid: q})
-        ep.moving = set()
-        ep.slot_pos[p.slot] = ep.world.position(rid)
-        self.perception.observe([p.slot])
-
     def rejoin(self, tried: dict[int, int]) -> bool:
-        """The fence is empty where a base station reaches, but robots stand cut off from every
-        base station (`stranded`): a push left a link a hair beyond r_v, or a bump of wall beside
-        a link held a mover short of its slot. Each piece's robot nearest a robot the base
-        stations reach drives toward it, a tenth of r_v at a time, until the two see each other;
-        its slot is where it stops, and the fence test runs on the network joined again (the
-        network of 8.1 is connected; a piece no base station reaches is a piece no expansion can
-        ever leave). `tried` counts each slot's attempts (at most two). True if a robot drove."""
-        ep, hop = self.episode, self.planner.hop
-        cut = {s for s in ep.robot_at if s not in hop and s not in ep.bases}
-        linked = [s for s in ep.robot_at if s in hop]
-        pos = ep.world.position
-        pairs = sorted(
-            (math.dist(pos(ep.robot_at[s]), pos(ep.robot_at[t])), s, t)
-            for s in cut
-            if tried.get(s, 0) < 2
-            for t in linked
-            if ep.world.line_of_sight(pos(ep.robot_at[s]), pos(ep.robot_at[t]))
-        )
-        if not pairs:
-            return False
-        _, s, t = pairs[0]
-        tried[s] = tried.get(s, 0) + 1
-        rid, goal = ep.robot_at[s], ep.robot_at[t]
-        ep.moving = {rid}
-        t0 = time.perf_counter()
-        for q in self._way_back(pos(goal), rid)[-2::-1]:
-            if goal in ep.camera.neighbours(rid):
-                break
-            self.controller.move_all({rid: q})
-        self.timers.physics += time.perf_counter() - t0
-        ep.moving = set()
-        ep.slot_pos[s] = pos(rid)
-        self.perception.observe([s])
-        self.live.track([s])
-        return True
-
-    def _way_back(self, start: Point, rid: int) -> tuple[Point, ...]:
-        """Way points every 0.1 r_v on the straight line from `start` to where `rid` stands
-        (start first)."""
-        end = self.episode.world.position(rid)
-        n = max(1, math.ceil(math.dist(start, end) / (0.1 * self.episode.scn.robot.visibility)))
-        dx, dy = end[0] - start[0], end[1] - start[1]
-        return tuple((start[0] + dx * k / n, start[1] + dy * k / n) for k in range(n + 1))
+        """A cut-off piece of the network drives back into sight (`reconnect.rejoin`)."""
+        return reconnect.rejoin(self, tried)
 
     def push_paths(self, paths: list[tuple[int, ...]]) -> list[int]:
         """Every robot on each path moves one slot forward and a new robot leaves each path's base

@@ -58,6 +58,7 @@ class HomingMoves:
         self.launched: dict[int, int] = {}  # a robot that left a base station -> its base robot
         self.lost = 0  # push movers that knew nothing of their goal and stayed
         self.reconnected = 0  # push movers that saw nobody of their path and drove back
+        self.returns_reconnected = 0  # rejected drivers that did not get home, out of sight
 
     # -- messages -------------------------------------------------------------------------
     def _view(self, rid: int) -> dict[int, float]:
@@ -129,7 +130,30 @@ class HomingMoves:
         dx, dy = self.homing.last_displacement.pop(driver, (0.0, 0.0))
         still = {k: b for k, b in start.items() if k not in moved and k in self.episode.slot_of}
         goal = HomingGoal(still, math.atan2(-dy, -dx), math.hypot(dx, dy), reckon_first=True)
-        return self.homing.home_all({driver: goal})[driver].arrived
+        end = self.homing.home_all({driver: goal})[driver]
+        if not end.arrived:
+            self._find_way_back(driver, (dx + end.way[0], dy + end.way[1]), set(still), moved)
+        return end.arrived
+
+    def back_into_sight(self, driver: int) -> None:
+        """A placed driver that sees no robot of the network drives back along its last guided
+        drive (odometry) until it sees one (`_find_way_back`)."""
+        away = self.homing.last_displacement.get(driver, (0.0, 0.0))
+        self._find_way_back(driver, away, set(), ())
+
+    def _find_way_back(
+        self, driver: int, away: tuple[float, float], watch: set[int], moved: Collection[int]
+    ) -> None:
+        """A driver that did not get home and sees none of the robots it left (`watch`; with none
+        left, any robot of the network) drives on toward where it set off, `away` from it by
+        odometry, until its camera finds one: where it stops then is its slot, in sight of the
+        network, not a robot cut off with open sides all round."""
+        ep = self.episode
+        watch = watch or {o for o in ep.slot_of if o != driver and o not in moved and o not in ep.dead}
+        if self.episode.camera.look(driver, watch).bearings:
+            return
+        self.returns_reconnected += 1
+        self.homing.back_until(driver, away, watch, RECONNECT_MARGIN * self.homing.reach)
 
     # -- the push -------------------------------------------------------------------------
     def push(
@@ -193,7 +217,7 @@ class HomingMoves:
             if self.episode.camera.look(r, watch).bearings:
                 continue
             self.reconnected += 1
-            self.homing.back_until(r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.reach)
+            self.homing.back_until(r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.reach, undo=True)
 
     def _link_length(self, r: int, q: int, f: int, d: int) -> float | None:
         """The length of link f-d that mover r (in f) drives to predecessor q's slot d: as odometry
@@ -259,6 +283,7 @@ class HomingMoves:
             "dead_reckoned": self.dead_reckoned,
             "homing_lost": self.lost,
             "reconnected": self.reconnected,
+            "returns_reconnected": self.returns_reconnected,
         }
 
 

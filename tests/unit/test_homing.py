@@ -100,7 +100,9 @@ def test_a_mover_out_of_sight_drives_back_until_it_sees_the_robot_behind():
     """The reconnect after a push: a mover that went too far along a file (out of its base-side
     robot's sight) drives back along its odometry until it sees that robot, a margin further,
     and no further than where it set off (catches a back-off in the wrong frame or direction,
-    one that stops short of sight, or one that overshoots its start)."""
+    one that stops short of sight, or one that overshoots its start); asked to, one that never
+    sees it drives forward again to where it began backing off (catches a mover left between
+    two places, in sight of neither: it split gdc-3ne's network under homing)."""
     w, disc, cam = world_with({1: (-6.0, 0.0)})
     w.add_robot(50, *disc.build((-6.0 + 0.8 * R_V, 0.0), 1.1))
     h = Homing(w, disc, cam, Odometry(w))
@@ -113,6 +115,9 @@ def test_a_mover_out_of_sight_drives_back_until_it_sees_the_robot_behind():
     away = (-0.1 * R_V * math.cos(-1.1), -0.1 * R_V * math.sin(-1.1))  # back along world +x
     assert not far.back_until(50, away, [99], 0.05 * R_V)  # a robot it never sees: the whole way
     assert math.dist(w.position(50), (-6.0, 0.0)) == pytest.approx(gap + 0.1 * R_V, abs=0.02 * R_V)
+    here = w.position(50)
+    assert not far.back_until(50, away, [99], 0.05 * R_V, undo=True)  # never sees it, undoes it
+    assert math.dist(w.position(50), here) < 0.02 * R_V
 
 
 def test_homing_velocity_points_to_the_goal():

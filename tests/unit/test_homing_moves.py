@@ -82,3 +82,23 @@ def test_a_second_chance_driver_sent_back_returns_to_its_slot() -> None:
     assert dep.go_back(rid, slot, False, ((3.0, 3.0), (4.5, 3.0)), stay=True)
     assert math.dist(ep.world.position(rid), (3.0, 3.0)) < 0.05
     assert ep.slot_pos[slot] == (3.0, 3.0)
+
+
+def test_a_driver_placed_out_of_sight_of_everyone_drives_back_into_sight() -> None:
+    """Catches a guided driver left where it sees no robot of the network (odometry judged its
+    link to the slot it left by distance, and a wall stood between): cut off with open sides all
+    round, it split gdc-3ne's network under homing. It drives back along its drive's way until it
+    sees a robot, a margin further, and stops there."""
+    sim = _hall()
+    ep, moves = sim.episode, sim.deployment.homing
+    assert moves is not None
+    _, keeper = _place(sim, (3.0, 3.0))
+    _, driver = _place(sim, (8.0, 3.0))  # 5 from the keeper: out of its sight (r_v = 2.5)
+    ep.world.set_angle(driver, 0.0)
+    moves.homing.last_displacement[driver] = (4.0, 0.0)  # it drove 4 m along +x to get here
+    assert not ep.camera.look(driver, {keeper}).bearings
+    moves.back_into_sight(driver)
+    assert ep.camera.look(driver, {keeper}).bearings
+    gap = math.dist(ep.world.position(driver), (3.0, 3.0))
+    assert gap == pytest.approx(RECONNECTED_GAP, abs=0.01)
+    assert moves.figures()["returns_reconnected"] == 1
