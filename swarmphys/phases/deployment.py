@@ -378,10 +378,8 @@ class Deployment:
         for p in placed:
             if p.slot in self.planner.hop or p.slot not in ep.robot_at:
                 continue
-            if len(p.path) > 2:
-                reconnect.follower(self, p)
-            elif self.homing is not None and self.homing.has_way_back(p.driver):
-                reconnect.guided(self, p, self.homing)
+            if len(p.path) > 2 or self.homes(p.driver):
+                reconnect.into_sight(self, p, self.homing)
         self.live.track(changed)
         for p in placed:
             if p.outcome.wall_touches and self.planner.rules == "thesis":

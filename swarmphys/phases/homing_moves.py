@@ -150,7 +150,7 @@ class HomingMoves:
         network, not a robot cut off with open sides all round."""
         ep = self.episode
         watch = watch or {o for o in ep.slot_of if o != driver and o not in moved and o not in ep.dead}
-        if self.episode.camera.look(driver, watch).bearings:
+        if ep.camera.look(driver, watch).bearings:
             return
         self.returns_reconnected += 1
         self.homing.back_until(driver, away, watch, RECONNECT_MARGIN * self.homing.reach)

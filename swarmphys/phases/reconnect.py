@@ -17,7 +17,7 @@ from swarmphys.phases.live import LiveCoverage
 from swarmphys.phases.perception import Perception, Timers
 from swarmphys.phases.trial import Placed
 
-__all__ = ["follower", "guided", "rejoin"]
+__all__ = ["into_sight", "rejoin"]
 
 Point = tuple[float, float]
 
@@ -33,33 +33,26 @@ class Deployment(Protocol):
     timers: Timers
 
 
-def follower(dep: Deployment, p: Placed) -> None:
-    """A wall follower placed where its last link was to the slot it left sees nobody if the
-    push could not refill that slot where it was (the mover went round a corner and got
-    stuck): it drives back along its way (odometry) until it sees a robot of the network
-    again, and its slot is where it stops."""
+def into_sight(dep: Deployment, p: Placed, homing: HomingMoves | None) -> None:
+    """A driver placed where its last link was to the slot it left sees nobody if the push could
+    not refill that slot in its sight: a wall follower's mover went round a corner and got
+    stuck; under homing, a wall stands between the driver's new place and where the mover
+    stopped (odometry judged that link by distance alone). It drives back along its way until
+    it sees a robot of the network again (a wall follower by the way points it recorded, a
+    guided driver by odometry), and its slot is where it stops."""
     ep = dep.episode
     rid, hop = p.driver, dep.planner.hop
     ep.moving = {rid}
-    for q in reversed(p.path[:-1]):
-        if any(ep.slot_of.get(o) in hop for o in ep.camera.neighbours(rid)):
-            break
-        dep.controller.move_all({rid: q})
+    if len(p.path) > 2:
+        for q in reversed(p.path[:-1]):
+            if any(ep.slot_of.get(o) in hop for o in ep.camera.neighbours(rid)):
+                break
+            dep.controller.move_all({rid: q})
+    else:
+        assert homing is not None
+        homing.back_into_sight(rid)
     ep.moving = set()
     ep.slot_pos[p.slot] = ep.world.position(rid)
-    dep.perception.observe([p.slot])
-
-
-def guided(dep: Deployment, p: Placed, homing: HomingMoves) -> None:
-    """(homing) A driver placed where the push could not refill the slot it left in its sight
-    (a wall between its new place and where the mover stopped: odometry judged that link by
-    distance alone) sees nobody: it drives back along its drive's way until it sees a robot
-    of the network again, and its slot is where it stops."""
-    ep = dep.episode
-    ep.moving = {p.driver}
-    homing.back_into_sight(p.driver)
-    ep.moving = set()
-    ep.slot_pos[p.slot] = ep.world.position(p.driver)
     dep.perception.observe([p.slot])
 
 
