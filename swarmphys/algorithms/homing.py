@@ -25,6 +25,7 @@ __all__ = [
     "homing_velocity",
     "in_frame",
     "side_by_sines",
+    "spread",
     "unit",
 ]
 
@@ -59,6 +60,20 @@ def determined(desired: Mapping[int, float], spread: float = MIN_SPREAD) -> bool
     angles = list(desired.values())
     s = math.sin(spread)
     return any(abs(math.sin(a - b)) > s for k, a in enumerate(angles) for b in angles[k + 1 :])
+
+
+def spread(desired: Mapping[int, float]) -> float:
+    """How well these wanted bearings fix the goal in its weakest direction, against bearings
+    spread evenly round it: 1 - |sum_j e^(2 i theta_j)| / n, the smallest eigenvalue of
+    sum_j (I - u_j u_j^T) over n / 2 (the homing cost's curvature, landmarks at one distance).
+    1 for two landmarks at right angles, 0 for landmarks on one line; a bearing error is
+    1 / spread times farther off along the weak direction than across a sight line."""
+    n = len(desired)
+    if n == 0:
+        return 0.0
+    c = sum(math.cos(2.0 * a) for a in desired.values())
+    s = sum(math.sin(2.0 * a) for a in desired.values())
+    return max(0.0, 1.0 - math.hypot(c, s) / n)
 
 
 def homing_velocity(current: Mapping[int, float], desired: Mapping[int, float]) -> tuple[Vector, int]:

@@ -17,14 +17,23 @@ import math
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
-from swarmphys.algorithms.homing import determined, homing_velocity, unit
+from swarmphys.algorithms.angles import wrap_angle
+from swarmphys.algorithms.homing import MIN_SPREAD, determined, homing_velocity, spread, unit
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control.mover import Mover, StepHook
 from swarmphys.control.rules import BLOCKED, PUSH_STALL_STEPS, RELEASE_DISTANCE, Progress
 from swarmphys.world.physics import World
 from swarmphys.world.sensing import Camera, Motors, Odometry
 
-__all__ = ["HOMING_GAIN_LENGTH", "HOMING_MAX_GAIN", "HOMING_TOLERANCE", "Homing", "HomingEnd", "HomingGoal"]
+__all__ = [
+    "HOMING_GAIN_LENGTH",
+    "HOMING_MAX_GAIN",
+    "HOMING_TOLERANCE",
+    "SEEK_PACE",
+    "Homing",
+    "HomingEnd",
+    "HomingGoal",
+]
 
 Vector = tuple[float, float]
 
@@ -39,6 +48,11 @@ HOMING_GAIN_LENGTH = 0.5
 # The adaptive gain (7.2.2's "adaptive gain scaling"): it grows by a quarter each step the error
 # falls, up to this, and halves each step it grows.
 HOMING_MAX_GAIN = 4.0
+# A robot that drives back until it sees a robot again goes at this share of its top speed (a
+# tenth of R a step for a robot whose top speed is 0.8 R a step): it stops that close past
+# where the link came back, not a whole step further, which in a file of links near r_v cost
+# the next link (each mover then drove back for the one behind it, 0.2-0.3 m each, on gdc-3ne).
+SEEK_PACE = 0.125
 
 
 @dataclass(frozen=True)
@@ -75,6 +89,7 @@ class _Track:
         self.last = math.inf
         self.progress = Progress(radius)
         self.by_landmarks = False
+        self.sides: dict[int, float] = {}  # dead reckoning: each crossing landmark's last bearing error
 
 
 class Homing(Mover):
@@ -96,9 +111,11 @@ class Homing(Mover):
         self.length_scale = HOMING_GAIN_LENGTH * camera.visibility
         self.last_displacement: dict[int, Vector] = {}  # each robot's last guided drive, by odometry
 
-    def tolerance_for(self, n: int) -> float:
-        """The homing error below which a robot with n landmarks has arrived (see HOMING_TOLERANCE)."""
-        floor = HOMING_TOLERANCE * self.robot.radius / self.visibility
+    def tolerance_for(self, n: int, fix: float = 1.0) -> float:
+        """The homing error below which a robot with n landmarks has arrived (see HOMING_TOLERANCE);
+        `fix` (`algorithms.homing.spread`) narrows it for landmarks that fix the goal weakly in
+        one direction: there the same bearing error is that many times farther off."""
+        floor = HOMING_TOLERANCE * fix * self.robot.radius / self.visibility
         return max(floor, 2.0 * self.noise / math.sqrt(max(n, 1)))
 
     def budget(self, length: float | None) -> int:
@@ -175,21 +192,44 @@ class Homing(Mover):
         if length <= 0.0:
             return bool(self.camera.look(rid, watch).bearings)
         u = (-way[0] / length, -way[1] / length)
-        back = self._drive_by(rid, u, length, watch, margin)
+        back = self._drive_by(rid, u, length, watch, margin, SEEK_PACE)
         found = bool(self.camera.look(rid, watch).bearings)
         if not found and undo and math.hypot(*back) > 0.0:
             gone = math.hypot(*back)
             self._drive_by(rid, (-back[0] / gone, -back[1] / gone), gone, (), 0.0)
         return found
 
-    def _drive_by(self, rid: int, u: Vector, length: float, watch: Collection[int], margin: float) -> Vector:
-        """Drive `length` along unit vector u (own frame) by odometry, stopping `margin` after the
-        camera first sees one of `watch` (never, when it is empty); the displacement it made."""
-        speed = self.robot.max_speed(self.world.dt)
+    def seek(
+        self,
+        rid: int,
+        bearing: float,
+        length: float,
+        watch: Collection[int],
+        keep: Collection[int],
+        margin: float,
+    ) -> bool:
+        """Drive slowly along `bearing` (own frame), at most `length`, until the camera sees one of
+        `watch`, then `margin` on; if it never does, or has lost one of `keep` there, drive back
+        to where it began. True when it found one and kept all of `keep`."""
+        moved = self._drive_by(rid, unit(bearing), length, watch, margin, SEEK_PACE)
+        found = bool(self.camera.look(rid, watch).bearings)
+        ok = found and len(self.camera.look(rid, keep).bearings) == len(keep)
+        gone = math.hypot(*moved)
+        if not ok and gone > 0.0:
+            self._drive_by(rid, (-moved[0] / gone, -moved[1] / gone), gone, (), 0.0)
+        return ok
+
+    def _drive_by(
+        self, rid: int, u: Vector, length: float, watch: Collection[int], margin: float, pace: float = 1.0
+    ) -> Vector:
+        """Drive `length` along unit vector u (own frame) by odometry at `pace` times its top
+        speed, stopping `margin` after the camera first sees one of `watch` (never, when it is
+        empty); the displacement it made."""
+        speed = pace * self.robot.max_speed(self.world.dt)
         self.world.set_driven(rid, True)
         self.odometry.start(rid)
         goal, progress = length, Progress(self.robot.radius)
-        for _ in range(self.budget(length)):
+        for _ in range(math.ceil(self.budget(length) / pace)):
             dx, dy = self.odometry.displacement(rid)
             gone = dx * u[0] + dy * u[1]
             if watch and goal == length and self.camera.look(rid, watch).bearings:
@@ -226,7 +266,7 @@ class Homing(Mover):
             tr.by_landmarks = True
             (vx, vy), n = homing_velocity(seen, usable)
             err = math.hypot(vx, vy) / n
-            if err < self.tolerance_for(n):
+            if err < self.tolerance_for(n, spread(usable)):
                 return True
             tr.gain = tr.gain * 0.5 if err > tr.last else min(HOMING_MAX_GAIN, tr.gain * 1.25)
             tr.last = err
@@ -238,8 +278,14 @@ class Homing(Mover):
         else:  # dead reckoning along the goal's bearing for the remembered length
             u = unit(goal.heading)
             dx, dy = self.odometry.displacement(rid)
-            left = (goal.length if goal.length is not None else self.reach) - (dx * u[0] + dy * u[1])
-            if left <= self.tolerance:
+            length = goal.length if goal.length is not None else self.reach
+            left = length - (dx * u[0] + dy * u[1])
+            if tr.by_landmarks and left > self.tolerance:  # it homed off that line and lost its
+                ex, ey = length * u[0] - dx, length * u[1] - dy  # landmarks: to the goal's point,
+                left = math.hypot(ex, ey)  # not abreast of it
+                u = (ex / left, ey / left)
+            way = math.atan2(u[1], u[0])
+            if left <= self.tolerance or (not goal.reckon_first and _crossed(tr, seen, usable, way)):
                 return True
             s = min(speed, left / self.world.dt)
             v = (u[0] * s, u[1] * s)
@@ -263,3 +309,21 @@ class Homing(Mover):
         side = 1.0 if tx * v[0] + ty * v[1] >= 0.0 else -1.0
         speed = math.hypot(*v)
         self.motors.command(rid, side * tx * speed + 0.2 * nx * speed, side * ty * speed + 0.2 * ny * speed)
+
+
+def _crossed(tr: _Track, seen: Mapping[int, float], usable: Mapping[int, float], heading: float) -> bool:
+    """Dead reckoning along `heading` with landmarks that do not fix the goal by themselves: one
+    whose wanted sight line crosses the way (not within MIN_SPREAD of it) fixes the goal where
+    the two lines meet, the one place of the way where its bearing is the wanted one (odometry's
+    line and the camera's, 7.2.2's two landmarks not collinear with the goal). True once the
+    bearing error of such a landmark changes sign."""
+    s = math.sin(MIN_SPREAD)
+    crossed = False
+    for k, want in usable.items():
+        if abs(math.sin(want - heading)) <= s:
+            continue
+        e = wrap_angle(seen[k] - want)
+        before = tr.sides.get(k)
+        crossed = crossed or (before is not None and (e == 0.0 or (e > 0.0) != (before > 0.0)))
+        tr.sides[k] = e
+    return crossed

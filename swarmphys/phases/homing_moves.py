@@ -25,13 +25,17 @@ from swarmphys.control.homing import Homing, HomingEnd, HomingGoal
 from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.phases.episode import Episode
 
-__all__ = ["RECONNECT_MARGIN", "HomingMoves", "StartView"]
+__all__ = ["KEEP_REACH", "RECONNECT_MARGIN", "HomingMoves", "StartView"]
 
 Point = tuple[float, float]
 
-# A mover that drives back to find its path again goes this much further (times the reach) once
-# it sees it: a link found on the very edge of sight breaks at the next look.
-RECONNECT_MARGIN = 0.05
+# A mover that drives back to find its path again goes this much further (times R) once it sees
+# it: a link found on the very edge of sight breaks at the next look. No more: every centimetre
+# it drives back is taken from the link ahead of it.
+RECONNECT_MARGIN = 0.1
+# A mover that lost a link its slot had seeks it this far at most (times R): homing leaves a mover
+# millimetres from its goal, so a link lost farther than this was not lost by that error.
+KEEP_REACH = 1.0
 
 
 @dataclass(frozen=True)
@@ -59,6 +63,7 @@ class HomingMoves:
         self.lost = 0  # push movers that knew nothing of their goal and stayed
         self.reconnected = 0  # push movers that saw nobody of their path and drove back
         self.returns_reconnected = 0  # rejected drivers that did not get home, out of sight
+        self.links_kept = 0  # push movers that found again a link their slot had
 
     # -- messages -------------------------------------------------------------------------
     def _view(self, rid: int) -> dict[int, float]:
@@ -153,7 +158,7 @@ class HomingMoves:
         if ep.camera.look(driver, watch).bearings:
             return
         self.returns_reconnected += 1
-        self.homing.back_until(driver, away, watch, RECONNECT_MARGIN * self.homing.reach)
+        self.homing.back_until(driver, away, watch, RECONNECT_MARGIN * self.homing.robot.radius)
 
     # -- the push -------------------------------------------------------------------------
     def push(
@@ -174,7 +179,10 @@ class HomingMoves:
         goals: dict[int, HomingGoal] = {}
         for r, d, f in zip(movers, dest, froms, strict=True):
             q = ahead[d]
-            goal = self._goal(r, q, moving | {r, q}, self._link_length(r, q, f, d))
+            # one look each, which the length and the goal share (a driver's view is its start's)
+            mine, theirs = self._view(r), ({} if q in self.starts else self._view(q))
+            length = self._link_length(r, q, f, d, mine, theirs)
+            goal = self._goal(r, q, moving | {r, q}, length, mine, theirs)
             if goal is None:
                 self.lost += 1
             else:
@@ -185,6 +193,7 @@ class HomingMoves:
             if r in leaving:
                 self.homing.release_by_odometry(r, force=True)
         self._reconnect(movers, dest, froms, ahead, ends)
+        self._keep_links(goals, ends)
         for r, d, f in zip(movers, dest, froms, strict=True):
             self.dead_reckoned += not ends[r].by_landmarks
             # dead reckoning on the nominal link measures nothing: it drove the length it assumed
@@ -217,17 +226,44 @@ class HomingMoves:
             if self.episode.camera.look(r, watch).bearings:
                 continue
             self.reconnected += 1
-            self.homing.back_until(r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.reach, undo=True)
+            self.homing.back_until(
+                r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.robot.radius, undo=True
+            )
 
-    def _link_length(self, r: int, q: int, f: int, d: int) -> float | None:
+    def _keep_links(self, goals: Mapping[int, HomingGoal], ends: Mapping[int, HomingEnd]) -> None:
+        """A mover that, the push over, does not see a landmark its predecessor saw from the slot
+        (a link near r_v, or past a wall's corner, that a few millimetres of homing error broke:
+        for the robots behind that link it may be their only one into the network) drives
+        slowly toward where that landmark was wanted, at most R, until it sees it; it undoes the
+        move if it never does or if the move costs it a landmark it saw."""
+        ep = self.episode
+        for r, goal in goals.items():
+            wanted = {k for k in goal.desired if k in ep.slot_of and k not in ep.dead}
+            seen = set(ep.camera.look(r, wanted).bearings)
+            lost = sorted(wanted - seen)
+            if not lost:
+                continue
+            turn = goal.turn if ends[r].arrived else 0.0  # it took on the frame it was given
+            self.links_kept += self.homing.seek(
+                r,
+                wrap_angle(goal.desired[lost[0]] - turn),
+                KEEP_REACH * self.homing.robot.radius,
+                {lost[0]},
+                seen,
+                RECONNECT_MARGIN * self.homing.robot.radius,
+            )
+
+    def _link_length(
+        self, r: int, q: int, f: int, d: int, mine: Mapping[int, float], theirs: Mapping[int, float]
+    ) -> float | None:
         """The length of link f-d that mover r (in f) drives to predecessor q's slot d: as odometry
         last measured it, or else from a triangle r-q-k whose other side k-f or k-d odometry
         measured, its angles at r and q from their bearings (law of sines; the median of every
-        such triangle not too flat). None when neither is known: the nominal link is assumed."""
+        such triangle not too flat; `mine`, `theirs`: r's and q's views now). None when neither
+        is known: the nominal link is assumed."""
         known = self.lengths.get(frozenset((f, d)))
         if known is not None or q in self.starts:
             return known
-        mine, theirs = self._view(r), self._view(q)
         if q not in mine or r not in theirs:
             return None
         estimates = []
@@ -244,13 +280,21 @@ class HomingMoves:
                         estimates.append(est)
         return statistics.median(estimates) if estimates else None
 
-    def _goal(self, r: int, q: int, exclude: set[int], length: float | None) -> HomingGoal | None:
-        """Mover r's goal: predecessor q's view (now, or when it set off as a driver), turned
-        into r's frame; landmarks are robots that stand still and hold a slot. None when r and q
-        did not see each other: r cannot turn q's bearings into its own frame."""
+    def _goal(
+        self,
+        r: int,
+        q: int,
+        exclude: set[int],
+        length: float | None,
+        mine: Mapping[int, float],
+        now: Mapping[int, float],
+    ) -> HomingGoal | None:
+        """Mover r's goal: predecessor q's view (`now`, or when it set off as a driver), turned
+        into r's frame (`mine`: r's view); landmarks are robots that stand still and hold a slot.
+        None when r and q did not see each other: r cannot turn q's bearings into its own frame."""
         ep = self.episode
-        mine = self._view(r)
         start = self.starts.get(q)
+        theirs: Mapping[int, float]
         if start is not None:  # q test-drove this step: r saw it set off (or r's base robot did)
             theirs = start.view
             who = r if r in start.rotation else self.launched.get(r, r)
@@ -258,7 +302,7 @@ class HomingMoves:
                 return None
             rot, heading = start.rotation[who], start.to_driver[who]
         else:
-            theirs = self._view(q)
+            theirs = now
             if q not in mine or r not in theirs:
                 return None
             rot = self._rotation(r, mine, q, theirs)
@@ -284,6 +328,7 @@ class HomingMoves:
             "homing_lost": self.lost,
             "reconnected": self.reconnected,
             "returns_reconnected": self.returns_reconnected,
+            "links_kept": self.links_kept,
         }
 
 

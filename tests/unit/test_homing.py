@@ -22,6 +22,7 @@ from swarmphys.algorithms.homing import (
     homing_velocity,
     in_frame,
     side_by_sines,
+    spread,
 )
 from swarmphys.bodies.disc import DiscRobot
 from swarmphys.control import guided, homing
@@ -82,6 +83,95 @@ def test_homes_to_the_place_from_several_starts(landmarks, start):
     end, miss = home(landmarks, (0.0, 0.0), start)
     assert end.arrived and end.by_landmarks
     assert miss < PLACE_TOLERANCE
+
+
+def home_by(landmarks, goal, start, length=None, drop_after=None, heading=0.4):
+    """`home` with a remembered length, and the landmarks taken away after `drop_after` physics
+    steps (they went out of sight)."""
+    w, disc, cam = world_with(landmarks)
+    want = desired_at(w, disc, cam, goal, heading)
+    w.add_robot(50, *disc.build(start, heading))
+    h = Homing(w, disc, cam, Odometry(w))
+    steps = []
+
+    def hook():
+        steps.append(1)
+        if len(steps) == drop_after:
+            for k in landmarks:
+                w.remove_robot(k)
+
+    h.hook = hook
+    bearing = math.atan2(goal[1] - start[1], goal[0] - start[0]) - heading
+    end = h.home_all({50: HomingGoal(want, bearing, length)})[50]
+    return end, math.dist(w.position(50), goal)
+
+
+WEAK = {1: (0.0, 4.5), 2: (0.0, -4.5), 3: (3.5 * math.sin(0.35), -3.5 * math.cos(0.35))}
+
+
+@pytest.mark.parametrize("start", [(0.0, 1.5), (0.5, -1.5)])
+def test_landmarks_that_fix_the_goal_weakly_still_place_the_mover(start):
+    """Two landmarks on one line through the goal and a third 20 degrees off it fix the goal
+    along that line 1 / spread = 19 times more weakly than across it: the tolerance narrows
+    by the spread (catches a mover that stops 0.3-0.5 R short along the weak direction, with
+    its bearings within the plain tolerance: it distorted ipa-apartment's lattice)."""
+    assert spread({k: math.atan2(p[1], p[0]) for k, p in WEAK.items()}) < 0.06
+    end, miss = home_by(WEAK, (0.0, 0.0), start)
+    assert end.arrived and end.by_landmarks
+    assert miss < PLACE_TOLERANCE
+
+
+def test_dead_reckoning_stops_where_a_landmark_crossing_its_way_has_its_bearing():
+    """One landmark does not fix the goal, but its sight line crosses the way from the start at
+    45 degrees: odometry's line and the camera's meet at the goal, whatever length memory says
+    (catches a mover that drives the remembered length, 0.9 m too long here)."""
+    end, miss = home_by({1: (3.0, 3.0)}, (0.0, 0.0), (-3.0, 0.0), length=3.9)
+    assert end.arrived and not end.by_landmarks
+    assert miss < PLACE_TOLERANCE
+
+
+def test_a_mover_that_loses_its_landmarks_dead_reckons_to_the_goal_not_abreast_of_it():
+    """Homing's path bends off the straight way; a mover whose landmarks vanish after 10 steps
+    goes on by odometry to the goal's point, not along the way's bearing to its length (catches
+    a mover left 0.4 R abreast of its goal, out of sight of landmarks it would see there)."""
+    end, miss = home_by(TWO, (0.0, 0.0), (-3.0, 1.0), length=math.hypot(3.0, 1.0), drop_after=10)
+    assert end.arrived and end.by_landmarks
+    assert miss < PLACE_TOLERANCE
+
+
+def test_a_mover_seeks_a_link_it_lost_by_millimetres_and_undoes_a_seek_that_finds_nothing():
+    """`Homing.seek` (a push mover that lost a link its slot had): a landmark 1 cm beyond r_v
+    along the bearing is found within the margin and one slow step (catches a seek at full
+    speed, 0.8 R a step, whose overshoot broke the next link of a file); one 2 R beyond the
+    reach of the seek is not, and the mover ends where it began; so does one whose seek would
+    cost it a robot it sees (catches a seek that trades one link for another)."""
+    w, disc, cam = world_with({1: (R_V + 0.01, 0.0), 2: (-R_V + 0.03, 0.0), 3: (R_V + 3 * R, 2.0)})
+    w.add_robot(50, *disc.build((0.0, 0.0), 0.0))
+    h = Homing(w, disc, cam, Odometry(w))
+    assert not cam.look(50, [1]).bearings and cam.look(50, [2]).bearings
+    assert not h.seek(50, 0.0, R, [1], [2], 0.1 * R)  # it would lose robot 2: undone
+    assert math.dist(w.position(50), (0.0, 0.0)) < 0.01 * R
+    assert h.seek(50, 0.0, R, [1], [], 0.1 * R)
+    assert 0.01 <= w.position(50)[0] <= 0.01 + 0.1 * R + 0.1 * R + 1e-9
+    here = w.position(50)
+    bearing_3 = math.atan2(2.0 - here[1], R_V + 3 * R - here[0])
+    assert not h.seek(50, bearing_3, R, [3], [], 0.1 * R)  # out of the seek's reach
+    assert math.dist(w.position(50), here) < 0.01 * R
+
+
+@given(
+    angles=st.lists(st.floats(-math.pi, math.pi), min_size=1, max_size=6),
+    turn=st.floats(-math.pi, math.pi),
+)
+def test_spread_is_a_share_that_turning_every_bearing_keeps(angles, turn):
+    """spread is in [0, 1], the same for the bearings all turned by one angle (a frame), 0 for
+    landmarks on one line through the goal, 1 for two at right angles."""
+    marks = dict(enumerate(angles))
+    got = spread(marks)
+    assert 0.0 <= got <= 1.0
+    assert spread({k: a + turn for k, a in marks.items()}) == pytest.approx(got, abs=1e-9)
+    assert spread({0: angles[0], 1: angles[0] + math.pi, 2: angles[0]}) == pytest.approx(0.0, abs=1e-9)
+    assert spread({0: angles[0], 1: angles[0] + math.pi / 2}) == pytest.approx(1.0)
 
 
 def test_collinear_landmarks_cannot_fix_the_goal():

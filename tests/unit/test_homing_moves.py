@@ -5,23 +5,28 @@ from __future__ import annotations
 
 import math
 
-import pytest
-
 from swarmphys import load_scenario, run_coverage
 from swarmphys.phases.coverage import CoveragePhase
+from swarmphys.phases.homing_moves import RECONNECT_MARGIN
 from tests.floors.builders import room
 
 Point = tuple[float, float]
 R_V = 2.5
-# Homing places links at its reach, 0.97 r_v; a mover that drives back to find the robot behind
-# it goes on 5 % of that reach past the point where it first sees it: the gap between them ends
-# r_v - 0.05 * 0.97 * r_v = 2.5 - 0.12125 = 2.37875.
-RECONNECTED_GAP = R_V - 0.05 * 0.97 * R_V
+R = 0.05
+# A mover that drives back to find the robot behind it seeks at a tenth of R a step and goes on
+# RECONNECT_MARGIN R past the point where it first sees it: the gap between them ends within
+# that margin and at most one slow step (0.2 R leaves room for it) inside r_v.
+NEAREST_GAP = R_V - (RECONNECT_MARGIN + 0.2) * R
+FARTHEST_GAP = R_V - RECONNECT_MARGIN * R
+
+
+def _reconnected(gap: float) -> bool:
+    return NEAREST_GAP < gap <= FARTHEST_GAP + 1e-9
 
 
 def _hall() -> CoveragePhase:
     """A 20 x 6 hall under the homing motion, its base robot at (1, 3), nothing deployed yet."""
-    return CoveragePhase(room(20.0, 6.0, ((1.0, 3.0),), 0.05, R_V, name="hall", motion="homing"))
+    return CoveragePhase(room(20.0, 6.0, ((1.0, 3.0),), R, R_V, name="hall", motion="homing"))
 
 
 def _place(sim: CoveragePhase, p: Point) -> tuple[int, int]:
@@ -33,8 +38,9 @@ def _place(sim: CoveragePhase, p: Point) -> tuple[int, int]:
 
 def test_a_mover_that_overshot_out_of_sight_drives_back_to_the_robot_behind() -> None:
     """Catches a push that leaves a mover out of sight of the robot that took the slot behind
-    it (no reconnect for a living robot behind), or that stops it on the edge of sight (the
-    margin divided by the reach instead of times it)."""
+    it (no reconnect for a living robot behind), that stops it on the edge of sight (no margin),
+    or that drives back a whole step at top speed past it (0.8 R: in a file of links near r_v it
+    cost the next link)."""
     sim = _hall()
     ep, moves = sim.episode, sim.deployment.homing
     assert moves is not None
@@ -53,7 +59,7 @@ def test_a_mover_that_overshot_out_of_sight_drives_back_to_the_robot_behind() ->
     assert arrived == {newcomer: True, mover: True}
     assert ep.camera.look(mover, {newcomer}).bearings  # the chain to the base station holds
     gap = math.dist(ep.world.position(mover), ep.world.position(newcomer))
-    assert gap == pytest.approx(RECONNECTED_GAP, abs=0.01)
+    assert _reconnected(gap), gap
     assert moves.figures()["reconnected"] == 1
 
 
@@ -100,5 +106,5 @@ def test_a_driver_placed_out_of_sight_of_everyone_drives_back_into_sight() -> No
     moves.back_into_sight(driver)
     assert ep.camera.look(driver, {keeper}).bearings
     gap = math.dist(ep.world.position(driver), (3.0, 3.0))
-    assert gap == pytest.approx(RECONNECTED_GAP, abs=0.01)
+    assert _reconnected(gap), gap
     assert moves.figures()["returns_reconnected"] == 1
