@@ -387,7 +387,7 @@ class Deployment:
 
     def rejoin(self, tried: dict[int, int]) -> bool:
         """A cut-off piece of the network drives back into sight (`reconnect.rejoin`)."""
-        return reconnect.rejoin(self, tried)
+        return reconnect.rejoin(self, tried, self.homing)
 
     def push_paths(self, paths: list[tuple[int, ...]]) -> list[int]:
         """Every robot on each path moves one slot forward and a new robot leaves each path's base

@@ -64,6 +64,8 @@ class HomingMoves:
         self.reconnected = 0  # push movers that saw nobody of their path and drove back
         self.returns_reconnected = 0  # rejected drivers that did not get home, out of sight
         self.links_kept = 0  # push movers that found again a link their slot had
+        self.rejoined = 0  # robots cut off from the network that drove back by memory
+        self.ways: dict[int, tuple[float, float]] = {}  # push mover -> its last move by odometry
 
     # -- messages -------------------------------------------------------------------------
     def _view(self, rid: int) -> dict[int, float]:
@@ -160,6 +162,18 @@ class HomingMoves:
         self.returns_reconnected += 1
         self.homing.back_until(driver, away, watch, RECONNECT_MARGIN * self.homing.robot.radius)
 
+    def seek_network(self, rid: int, bearing: float, watch: Collection[int], attempt: int) -> bool:
+        """A robot cut off from the network looks for it (`reconnect.rejoin`): first along
+        `bearing` (own frame), at most r_v; then back along the way of its last move (odometry),
+        which started in the network's sight if the move is what cut it off. Either way it goes
+        until it sees one of `watch`, and back to where it began if it never does."""
+        self.rejoined += 1
+        margin = RECONNECT_MARGIN * self.homing.robot.radius
+        if attempt == 1:
+            return self.homing.seek(rid, bearing, self.homing.visibility, watch, (), margin)
+        way = self.ways.get(rid, self.homing.last_displacement.get(rid, (0.0, 0.0)))
+        return self.homing.back_until(rid, way, watch, margin, undo=True)
+
     # -- the push -------------------------------------------------------------------------
     def push(
         self,
@@ -194,6 +208,7 @@ class HomingMoves:
                 self.homing.release_by_odometry(r, force=True)
         self._reconnect(movers, dest, froms, ahead, ends)
         self._keep_links(goals, ends)
+        self.ways.update((r, e.way) for r, e in ends.items())
         for r, d, f in zip(movers, dest, froms, strict=True):
             self.dead_reckoned += not ends[r].by_landmarks
             # dead reckoning on the nominal link measures nothing: it drove the length it assumed
@@ -329,6 +344,7 @@ class HomingMoves:
             "reconnected": self.reconnected,
             "returns_reconnected": self.returns_reconnected,
             "links_kept": self.links_kept,
+            "rejoined": self.rejoined,
         }
 
 

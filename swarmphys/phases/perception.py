@@ -29,6 +29,9 @@ class Perception:
         self, episode: Episode, planner: CoveragePlanner, redundancy: RedundancyTracker, timers: Timers
     ) -> None:
         self.episode, self.planner, self.redundancy, self.timers = episode, planner, redundancy, timers
+        # robot -> the bearing (own frame) at which it last saw a robot a base station reaches:
+        # what a robot cut off from the network remembers of the way back to it
+        self.last_link: dict[int, float] = {}
 
     def observe(self, slots: list[int]) -> None:
         """Perceive `slots` and their neighbours (old and new) and hand the views to the planner."""
@@ -44,5 +47,10 @@ class Perception:
         t1 = time.perf_counter()
         self.planner.observe(views)
         self.redundancy.touch(self.planner.bearings, views)
+        hop, robot_at = self.planner.hop, self.episode.robot_at
+        for s, v in views.items():
+            linked = sorted(o for o in v if o in hop)
+            if linked and s in robot_at:
+                self.last_link[robot_at[s]] = v[linked[0]]
         self.timers.sensing += t1 - t0
         self.timers.planner += time.perf_counter() - t1

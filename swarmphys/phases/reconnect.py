@@ -56,16 +56,21 @@ def into_sight(dep: Deployment, p: Placed, homing: HomingMoves | None) -> None:
     dep.perception.observe([p.slot])
 
 
-def rejoin(dep: Deployment, tried: dict[int, int]) -> bool:
+def rejoin(dep: Deployment, tried: dict[int, int], homing: HomingMoves | None = None) -> bool:
     """The fence is empty where a base station reaches, but robots stand cut off from every
     base station (`stranded`): a push left a link a hair beyond r_v, or a bump of wall beside
     a link held a mover short of its slot. Each piece's robot nearest a robot the base
     stations reach drives toward it, a tenth of r_v at a time, until the two see each other;
     its slot is where it stops, and the fence test runs on the network joined again (the
     network of 8.1 is connected; a piece no base station reaches is a piece no expansion can
-    ever leave). `tried` counts each slot's attempts (at most two). True if a robot drove."""
+    ever leave). `tried` counts each slot's attempts (at most two). True if a robot drove.
+    Under the ideal motion the simulator picks the pair and the way (ground truth: the stand-in
+    for a controller that always finds its goal); under homing the robots' memory does
+    (`_rejoin_by_memory`)."""
     ep, hop = dep.episode, dep.planner.hop
     cut = {s for s in ep.robot_at if s not in hop and s not in ep.bases}
+    if homing is not None:
+        return _rejoin_by_memory(dep, homing, cut, tried)
     linked = [s for s in ep.robot_at if s in hop]
     pos = ep.world.position
     pairs = sorted(
@@ -92,6 +97,32 @@ def rejoin(dep: Deployment, tried: dict[int, int]) -> bool:
     dep.perception.observe([s])
     dep.live.track([s])
     return True
+
+
+def _rejoin_by_memory(dep: Deployment, homing: HomingMoves, cut: set[int], tried: dict[int, int]) -> bool:
+    """Rejoin on sensing alone: a cut-off robot drives slowly, by odometry, along the bearing at
+    which it last saw a robot a base station reaches (`Perception.last_link`), at most r_v, and
+    at its second try back along its last move, until its camera finds one (then a margin on);
+    it drives back if it never does (`HomingMoves.seek_network`). The first cut-off slot, by id,
+    that remembers such a bearing and has tries left goes."""
+    ep, hop = dep.episode, dep.planner.hop
+    memory = dep.perception.last_link
+    for s in sorted(cut):
+        rid = ep.robot_at[s]
+        if tried.get(s, 0) >= 2 or rid not in memory:
+            continue
+        tried[s] = tried.get(s, 0) + 1
+        watch = {ep.robot_at[t] for t in hop if t in ep.robot_at}
+        ep.moving = {rid}
+        t0 = time.perf_counter()
+        homing.seek_network(rid, memory[rid], watch, tried[s])
+        dep.timers.physics += time.perf_counter() - t0
+        ep.moving = set()
+        ep.slot_pos[s] = ep.world.position(rid)  # the state's bookkeeping, not the robot's
+        dep.perception.observe([s])
+        dep.live.track([s])
+        return True  # it drove: the fence test runs again, found or not
+    return False
 
 
 def _way_back(ep: Episode, start: Point, rid: int) -> tuple[Point, ...]:

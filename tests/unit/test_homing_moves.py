@@ -108,3 +108,45 @@ def test_a_driver_placed_out_of_sight_of_everyone_drives_back_into_sight() -> No
     gap = math.dist(ep.world.position(driver), (3.0, 3.0))
     assert _reconnected(gap), gap
     assert moves.figures()["returns_reconnected"] == 1
+
+
+def test_a_robot_cut_off_rejoins_by_the_bearing_it_remembers_then_by_its_last_way() -> None:
+    """The rejoin under homing, on sensing alone (catches a rejoin that needs the simulator's
+    positions): a robot 0.3 m beyond sight of the network first drives along the bearing at
+    which it last saw it and finds it within a margin; one whose remembered bearing leads
+    nowhere drives back to where it began, and at its second try goes back along the way of
+    its last move, into sight (on gdc-3ne one stood 1.15 m from the network behind a wall's end)."""
+    sim = _hall()
+    ep, moves = sim.episode, sim.deployment.homing
+    assert moves is not None
+    _, keeper = _place(sim, (3.0, 3.0))
+    _, lost = _place(sim, (3.0 + R_V + 0.3, 3.0))
+    ep.world.set_angle(lost, 0.0)
+    assert moves.seek_network(lost, math.pi, {keeper}, 1)  # it saw the keeper at bearing pi
+    assert _reconnected(math.dist(ep.world.position(lost), (3.0, 3.0)))
+    ep.world.set_angle(lost, 0.0)
+    _, far = _place(sim, (3.0 + R_V + 0.3, 5.0))
+    ep.world.set_angle(far, 0.0)
+    start = ep.world.position(far)
+    assert not moves.seek_network(far, math.pi / 2, {keeper}, 1)  # up the hall: nobody there
+    assert math.dist(ep.world.position(far), start) < 0.01 * R
+    moves.ways[far] = (R_V, 1.5)  # its last move: R_V along +x and 1.5 up, from near the keeper
+    assert moves.seek_network(far, math.pi / 2, {keeper}, 2)
+    assert ep.camera.look(far, {keeper}).bearings
+    assert moves.figures()["rejoined"] == 3
+
+
+def test_perception_remembers_the_bearing_of_a_robot_a_base_station_reaches() -> None:
+    """`Perception.last_link`: a robot that sees a robot in the base stations' reach remembers
+    the bearing it saw it at, in its own frame (catches a rejoin with nothing to go on)."""
+    sim = _hall()
+    ep = sim.episode
+    (base,) = ep.bases
+    s1, near = _place(sim, (3.0, 3.0))
+    sim.perception.observe([base, s1])
+    sim.planner.full_check()
+    sim.perception.observe([base, s1])
+    assert s1 in sim.planner.hop
+    ep.world.set_angle(near, 0.0)
+    sim.perception.observe([s1])
+    assert abs(math.remainder(sim.perception.last_link[near] - math.pi, math.tau)) < 1e-6  # base at (1, 3)
