@@ -316,7 +316,8 @@ def _crossed(tr: _Track, seen: Mapping[int, float], usable: Mapping[int, float],
     whose wanted sight line crosses the way (not within MIN_SPREAD of it) fixes the goal where
     the two lines meet, the one place of the way where its bearing is the wanted one (odometry's
     line and the camera's, 7.2.2's two landmarks not collinear with the goal). True once the
-    bearing error of such a landmark changes sign."""
+    bearing error of such a landmark changes sign through 0 (not through pi: that is the far
+    side of the landmark)."""
     s = math.sin(MIN_SPREAD)
     crossed = False
     for k, want in usable.items():
@@ -324,6 +325,7 @@ def _crossed(tr: _Track, seen: Mapping[int, float], usable: Mapping[int, float],
             continue
         e = wrap_angle(seen[k] - want)
         before = tr.sides.get(k)
-        crossed = crossed or (before is not None and (e == 0.0 or (e > 0.0) != (before > 0.0)))
+        if before is not None and max(abs(e), abs(before)) < 0.5 * math.pi:
+            crossed = crossed or e == 0.0 or (e > 0.0) != (before > 0.0)
         tr.sides[k] = e
     return crossed
