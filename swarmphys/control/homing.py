@@ -90,6 +90,16 @@ class _Track:
         self.progress = Progress(radius)
         self.by_landmarks = False
         self.sides: dict[int, float] = {}  # dead reckoning: each crossing landmark's last bearing error
+        self.homing: bool | None = None  # how it steered last step: by landmarks, or dead reckoning
+
+    def measure(self, by_landmarks: bool, distance: float) -> None:
+        """This step's progress measure; counted afresh when the way of steering changes (a log
+        of the bearing error and a distance in metres are not comparable)."""
+        if by_landmarks != self.homing:
+            self.homing = by_landmarks
+            self.progress.restart(distance)
+        else:
+            self.progress.update(distance)
 
 
 class Homing(Mover):
@@ -274,24 +284,25 @@ class Homing(Mover):
             scale = step / (self.world.dt * math.hypot(vx, vy))
             v = (vx * scale, vy * scale)
             # progress is relative: a homing robot slows as it converges (5 % less error is progress)
-            tr.progress.update(math.log(err) * self.robot.radius)
+            tr.measure(True, math.log(err) * self.robot.radius)
         else:  # dead reckoning along the goal's bearing for the remembered length
             u = unit(goal.heading)
             dx, dy = self.odometry.displacement(rid)
             length = goal.length if goal.length is not None else self.reach
             left = length - (dx * u[0] + dy * u[1])
-            if tr.by_landmarks and left > self.tolerance:  # it homed off that line and lost its
-                ex, ey = length * u[0] - dx, length * u[1] - dy  # landmarks: to the goal's point,
-                left = math.hypot(ex, ey)  # not abreast of it
-                u = (ex / left, ey / left)
+            if tr.by_landmarks:  # it homed off that line and lost its landmarks: to the goal's
+                ex, ey = length * u[0] - dx, length * u[1] - dy  # point, not abreast of it
+                left = math.hypot(ex, ey)
+                if left > 0.0:
+                    u = (ex / left, ey / left)
             way = math.atan2(u[1], u[0])
             if left <= self.tolerance or (not goal.reckon_first and _crossed(tr, seen, usable, way)):
                 return True
             s = min(speed, left / self.world.dt)
             v = (u[0] * s, u[1] * s)
-            tr.progress.update(left)
+            tr.measure(False, left)
         if tr.progress.stalled(PUSH_STALL_STEPS):
-            return tr.by_landmarks and tr.last < 3.0 * self.tolerance_for(len(usable))
+            return tr.by_landmarks and tr.last < 3.0 * self.tolerance_for(len(usable), spread(usable))
         cut = self.motors.command(rid, *v)
         if math.hypot(*cut) < BLOCKED * math.hypot(*v):
             self._round_body(rid, v)

@@ -128,6 +128,7 @@ class HomingMoves:
     def forget_way(self, driver: int) -> None:
         """A new drive begins: the way of the driver's last one is not its way back."""
         self.homing.last_displacement.pop(driver, None)
+        self.ways.pop(driver, None)
 
     def go_back(self, driver: int, moved: Collection[int] = ()) -> bool:
         """A rejected driver returns to where it set off: back along its way by odometry, then
@@ -207,7 +208,7 @@ class HomingMoves:
             if r in leaving:
                 self.homing.release_by_odometry(r, force=True)
         self._reconnect(movers, dest, froms, ahead, ends)
-        self._keep_links(goals, ends)
+        self._keep_links(goals, ends, self._behind(movers, dest, froms))
         self.ways.update((r, e.way) for r, e in ends.items())
         for r, d, f in zip(movers, dest, froms, strict=True):
             self.dead_reckoned += not ends[r].by_landmarks
@@ -231,12 +232,7 @@ class HomingMoves:
         collinear landmarks do not fix a place, 7.2.2) drives back along its way by odometry
         until it sees it again. Movers are reconnected from the base end, so the chain to the
         base station holds link by link (a mover left short of the one ahead is found by it)."""
-        ep = self.episode
-        taker = {d: r for r, d in zip(movers, dest, strict=True)}
-        for r, f in zip(movers, froms, strict=True):
-            behind = taker.get(f, ep.robot_at.get(f))
-            if behind is None or behind in ep.dead:
-                continue
+        for r, behind in self._behind(movers, dest, froms).items():
             watch = {behind}
             if self.episode.camera.look(r, watch).bearings:
                 continue
@@ -245,7 +241,21 @@ class HomingMoves:
                 r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.robot.radius, undo=True
             )
 
-    def _keep_links(self, goals: Mapping[int, HomingGoal], ends: Mapping[int, HomingEnd]) -> None:
+    def _behind(self, movers: list[int], dest: list[int], froms: list[int]) -> dict[int, int]:
+        """Each mover's robot behind it on its path: the one that took the slot it left, or the
+        robot still there (its base robot); movers with none living are left out."""
+        ep = self.episode
+        taker = {d: r for r, d in zip(movers, dest, strict=True)}
+        out = {}
+        for r, f in zip(movers, froms, strict=True):
+            behind = taker.get(f, ep.robot_at.get(f))
+            if behind is not None and behind not in ep.dead:
+                out[r] = behind
+        return out
+
+    def _keep_links(
+        self, goals: Mapping[int, HomingGoal], ends: Mapping[int, HomingEnd], behind: Mapping[int, int]
+    ) -> None:
         """A mover that, the push over, does not see a landmark its predecessor saw from the slot
         (a link near r_v, or past a wall's corner, that a few millimetres of homing error broke:
         for the robots behind that link it may be their only one into the network) drives
@@ -258,6 +268,8 @@ class HomingMoves:
             lost = sorted(wanted - seen)
             if not lost:
                 continue
+            if r in behind:  # the link to the base side, which `_reconnect` made good, holds too
+                seen |= set(ep.camera.look(r, {behind[r]}).bearings)
             turn = goal.turn if ends[r].arrived else 0.0  # it took on the frame it was given
             self.links_kept += self.homing.seek(
                 r,

@@ -159,6 +159,37 @@ def test_a_mover_seeks_a_link_it_lost_by_millimetres_and_undoes_a_seek_that_find
     assert math.dist(w.position(50), here) < 0.01 * R
 
 
+def test_a_small_robot_that_loses_its_landmarks_early_still_dead_reckons_the_whole_way():
+    """A robot of R = 0.05 (0.04 m a step) loses its landmarks after 2 steps, 1.3 m from the
+    goal: it dead-reckons there (catches a progress count that compared the log of a bearing
+    error with metres, so that dead reckoning never counted as progress and the mover gave up
+    after 30 steps, 2 R short)."""
+    small = 0.05
+    w = World(ROOM, small)
+    disc = DiscRobot(small)
+    marks = {1: (0.0, 1.0), 2: (1.0, 0.0)}
+    for rid, p in marks.items():
+        w.add_robot(rid, *disc.build(p, 0.0))
+    cam = Camera(w, 2.5, 0.0, np.random.default_rng(0))
+    want = desired_at(w, disc, cam, (0.0, 0.0), 0.0)
+    start = (-1.2, 0.6)
+    w.add_robot(50, *disc.build(start, 0.0))
+    h = Homing(w, disc, cam, Odometry(w))
+    steps = []
+
+    def hook():
+        steps.append(1)
+        if len(steps) == 2:
+            for k in marks:
+                w.remove_robot(k)
+
+    h.hook = hook
+    goal = HomingGoal(want, math.atan2(-start[1], -start[0]), math.hypot(*start))
+    end = h.home_all({50: goal})[50]
+    assert end.arrived
+    assert math.dist(w.position(50), (0.0, 0.0)) < 0.2 * small
+
+
 @given(
     angles=st.lists(st.floats(-math.pi, math.pi), min_size=1, max_size=6),
     turn=st.floats(-math.pi, math.pi),

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from swarmphys import load_scenario, run_coverage
+from swarmphys.control.homing import HomingEnd, HomingGoal
 from swarmphys.phases.coverage import CoveragePhase
 from swarmphys.phases.homing_moves import RECONNECT_MARGIN
 from tests.floors.builders import room
@@ -150,3 +151,26 @@ def test_perception_remembers_the_bearing_of_a_robot_a_base_station_reaches() ->
     ep.world.set_angle(near, 0.0)
     sim.perception.observe([s1])
     assert abs(math.remainder(sim.perception.last_link[near] - math.pi, math.tau)) < 1e-6  # base at (1, 3)
+
+
+def test_a_mover_seeks_a_lost_link_of_its_slot_but_not_at_the_cost_of_the_robot_behind() -> None:
+    """`_keep_links`: a mover 1 cm out of sight of a landmark its predecessor saw from the slot
+    finds it again (catches a link lost to millimetres of homing error and left lost: on gdc-3ne
+    such links were a room's only way into the network); but not when the seek would lose the
+    robot behind it on its path, which the reconnect had just found (catches a seek that
+    trades the base-side link for a side link)."""
+    sim = _hall()
+    ep, moves = sim.episode, sim.deployment.homing
+    assert moves is not None
+    _, mover = _place(sim, (8.0, 3.0))
+    _, side = _place(sim, (8.0 + R_V + 0.01, 3.0))
+    _, behind = _place(sim, (8.0 - R_V + 0.012, 3.0))
+    ep.world.set_angle(mover, 0.0)
+    goal = {mover: HomingGoal({side: 0.0}, 0.0)}
+    arrived = {mover: HomingEnd(True, True, 2.4)}
+    moves._keep_links(goal, arrived, {mover: behind})
+    assert math.dist(ep.world.position(mover), (8.0, 3.0)) < 0.01 * R  # undone: it kept `behind`
+    assert moves.figures()["links_kept"] == 0
+    moves._keep_links(goal, arrived, {})
+    assert ep.camera.look(mover, {side}).bearings
+    assert moves.figures()["links_kept"] == 1
