@@ -65,7 +65,9 @@ class HomingMoves:
         self.returns_reconnected = 0  # rejected drivers that did not get home, out of sight
         self.links_kept = 0  # push movers that found again a link their slot had
         self.rejoined = 0  # robots cut off from the network that drove back by memory
-        self.ways: dict[int, tuple[float, float]] = {}  # push mover -> its last move by odometry
+        # push mover -> its last push move by odometry (kept through later wall-following drives,
+        # which keep no odometry way: it still leads toward where the network saw it)
+        self.ways: dict[int, tuple[float, float]] = {}
 
     # -- messages -------------------------------------------------------------------------
     def _view(self, rid: int) -> dict[int, float]:
@@ -128,7 +130,6 @@ class HomingMoves:
     def forget_way(self, driver: int) -> None:
         """A new drive begins: the way of the driver's last one is not its way back."""
         self.homing.last_displacement.pop(driver, None)
-        self.ways.pop(driver, None)
 
     def go_back(self, driver: int, moved: Collection[int] = ()) -> bool:
         """A rejected driver returns to where it set off: back along its way by odometry, then
@@ -231,15 +232,22 @@ class HomingMoves:
         that took the slot it left, or its base robot: a file of robots dead-reckoned apart,
         collinear landmarks do not fix a place, 7.2.2) drives back along its way by odometry
         until it sees it again. Movers are reconnected from the base end, so the chain to the
-        base station holds link by link (a mover left short of the one ahead is found by it)."""
+        base station holds link by link (a mover left short of the one ahead is found by it).
+        One that never finds it goes forward again to where the push put it, unless it sees no
+        robot there at all (a dead-reckoned move past a wall's corner): then it backs off until
+        it sees any robot of the network."""
         for r, behind in self._behind(movers, dest, froms).items():
             watch = {behind}
             if self.episode.camera.look(r, watch).bearings:
                 continue
             self.reconnected += 1
-            self.homing.back_until(
-                r, ends[r].way, watch, RECONNECT_MARGIN * self.homing.robot.radius, undo=True
-            )
+            margin = RECONNECT_MARGIN * self.homing.robot.radius
+            if self.homing.back_until(r, ends[r].way, watch, margin, undo=True):
+                continue
+            ep = self.episode  # where the push put it it sees nobody at all: back to any robot
+            network = {o for o in ep.slot_of if o != r and o not in ep.dead}
+            if not ep.camera.look(r, network).bearings:
+                self.homing.back_until(r, ends[r].way, network, margin)
 
     def _behind(self, movers: list[int], dest: list[int], froms: list[int]) -> dict[int, int]:
         """Each mover's robot behind it on its path: the one that took the slot it left, or the

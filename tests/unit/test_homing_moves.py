@@ -174,3 +174,21 @@ def test_a_mover_seeks_a_lost_link_of_its_slot_but_not_at_the_cost_of_the_robot_
     moves._keep_links(goal, arrived, {})
     assert ep.camera.look(mover, {side}).bearings
     assert moves.figures()["links_kept"] == 1
+
+
+def test_a_mover_that_sees_nobody_where_the_push_put_it_backs_off_to_any_robot() -> None:
+    """The reconnect's last resort: a mover that never finds the robot behind it (itself off its
+    place) goes forward again to where the push put it, unless it sees nobody there at all (a
+    dead-reckoned move past a wall's corner): then it backs off along its way until it sees any
+    robot of the network (catches a mover left alone there: it split gdc-3ne)."""
+    sim = _hall()
+    ep, moves = sim.episode, sim.deployment.homing
+    assert moves is not None
+    f, behind = _place(sim, (1.5, 3.0))  # never in sight of the mover's way
+    _, keeper = _place(sim, (6.0, 3.0))
+    d, mover = _place(sim, (12.0, 3.0))  # it came 4 m along +x, from (8, 3)
+    ep.world.set_angle(mover, 0.0)
+    ends = {mover: HomingEnd(True, False, 4.0, (4.0, 0.0))}
+    moves._reconnect([mover], [d], [f], {}, ends)
+    assert ep.camera.look(mover, {keeper}).bearings and not ep.camera.look(mover, {behind}).bearings
+    assert 8.0 <= ep.world.position(mover)[0] < 6.0 + R_V
