@@ -204,9 +204,8 @@ class Homing(Mover):
         u = (-way[0] / length, -way[1] / length)
         back = self._drive_by(rid, u, length, watch, margin, SEEK_PACE)
         found = bool(self.camera.look(rid, watch).bearings)
-        if not found and undo and math.hypot(*back) > 0.0:
-            gone = math.hypot(*back)
-            self._drive_by(rid, (-back[0] / gone, -back[1] / gone), gone, (), 0.0)
+        if not found and undo:
+            self._undo(rid, back)
         return found
 
     def seek(
@@ -224,10 +223,15 @@ class Homing(Mover):
         moved = self._drive_by(rid, unit(bearing), length, watch, margin, SEEK_PACE)
         found = bool(self.camera.look(rid, watch).bearings)
         ok = found and len(self.camera.look(rid, keep).bearings) == len(keep)
-        gone = math.hypot(*moved)
-        if not ok and gone > 0.0:
-            self._drive_by(rid, (-moved[0] / gone, -moved[1] / gone), gone, (), 0.0)
+        if not ok:
+            self._undo(rid, moved)
         return ok
+
+    def _undo(self, rid: int, moved: Vector) -> None:
+        """Drive back by odometry the displacement `moved` (own frame) just made."""
+        gone = math.hypot(*moved)
+        if gone > 0.0:
+            self._drive_by(rid, (-moved[0] / gone, -moved[1] / gone), gone, (), 0.0)
 
     def _drive_by(
         self, rid: int, u: Vector, length: float, watch: Collection[int], margin: float, pace: float = 1.0

@@ -114,7 +114,7 @@ class CoveragePhase:
         if cov.motion == "homing":  # 7.2.2 closed: drives steered by the camera and odometry
             odometry = Odometry(ep.world, cov.odometry_drift, stream(cov.seed, Stream.ODOMETRY))
             homing = HomingMoves(ep, Homing(ep.world, disc, ep.camera, odometry, hook=self._after_step))
-        self.perception = Perception(ep, self.planner, self.redundancy, self.timers)
+        self.perception = Perception(ep, self.planner, self.redundancy, self.timers, homing is not None)
         # ground truth of the steps of several base stations, on request (it costs about a
         # quarter of the run's time)
         prints = (

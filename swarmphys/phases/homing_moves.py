@@ -69,6 +69,17 @@ class HomingMoves:
         # which keep no odometry way: it still leads toward where the network saw it)
         self.ways: dict[int, tuple[float, float]] = {}
 
+    @property
+    def margin(self) -> float:
+        """How far past first sight a robot that drives to see one again goes (RECONNECT_MARGIN R)."""
+        return RECONNECT_MARGIN * self.homing.robot.radius
+
+    def _network(self, but: int, moved: Collection[int] = ()) -> set[int]:
+        """The robots of the network a robot may find again: every living one holding a slot,
+        but itself and those that `moved`."""
+        ep = self.episode
+        return {o for o in ep.slot_of if o != but and o not in moved and o not in ep.dead}
+
     # -- messages -------------------------------------------------------------------------
     def _view(self, rid: int) -> dict[int, float]:
         return dict(self.episode.camera.perceive(rid).bearings)
@@ -157,12 +168,11 @@ class HomingMoves:
         left, any robot of the network) drives on toward where it set off, `away` from it by
         odometry, until its camera finds one: where it stops then is its slot, in sight of the
         network, not a robot cut off with open sides all round."""
-        ep = self.episode
-        watch = watch or {o for o in ep.slot_of if o != driver and o not in moved and o not in ep.dead}
-        if ep.camera.look(driver, watch).bearings:
+        watch = watch or self._network(driver, moved)
+        if self.episode.camera.look(driver, watch).bearings:
             return
         self.returns_reconnected += 1
-        self.homing.back_until(driver, away, watch, RECONNECT_MARGIN * self.homing.robot.radius)
+        self.homing.back_until(driver, away, watch, self.margin)
 
     def seek_network(self, rid: int, bearing: float, watch: Collection[int], attempt: int) -> bool:
         """A robot cut off from the network looks for it (`reconnect.rejoin`): first along
@@ -170,11 +180,10 @@ class HomingMoves:
         which started in the network's sight if the move is what cut it off. Either way it goes
         until it sees one of `watch`, and back to where it began if it never does."""
         self.rejoined += 1
-        margin = RECONNECT_MARGIN * self.homing.robot.radius
         if attempt == 1:
-            return self.homing.seek(rid, bearing, self.homing.visibility, watch, (), margin)
+            return self.homing.seek(rid, bearing, self.homing.visibility, watch, (), self.margin)
         way = self.ways.get(rid, self.homing.last_displacement.get(rid, (0.0, 0.0)))
-        return self.homing.back_until(rid, way, watch, margin, undo=True)
+        return self.homing.back_until(rid, way, watch, self.margin, undo=True)
 
     # -- the push -------------------------------------------------------------------------
     def push(
@@ -241,13 +250,11 @@ class HomingMoves:
             if self.episode.camera.look(r, watch).bearings:
                 continue
             self.reconnected += 1
-            margin = RECONNECT_MARGIN * self.homing.robot.radius
-            if self.homing.back_until(r, ends[r].way, watch, margin, undo=True):
+            if self.homing.back_until(r, ends[r].way, watch, self.margin, undo=True):
                 continue
-            ep = self.episode  # where the push put it it sees nobody at all: back to any robot
-            network = {o for o in ep.slot_of if o != r and o not in ep.dead}
-            if not ep.camera.look(r, network).bearings:
-                self.homing.back_until(r, ends[r].way, network, margin)
+            network = self._network(r)  # where the push put it it sees nobody at all: back to any
+            if not self.episode.camera.look(r, network).bearings:
+                self.homing.back_until(r, ends[r].way, network, self.margin)
 
     def _behind(self, movers: list[int], dest: list[int], froms: list[int]) -> dict[int, int]:
         """Each mover's robot behind it on its path: the one that took the slot it left, or the
@@ -285,7 +292,7 @@ class HomingMoves:
                 KEEP_REACH * self.homing.robot.radius,
                 {lost[0]},
                 seen,
-                RECONNECT_MARGIN * self.homing.robot.radius,
+                self.margin,
             )
 
     def _link_length(

@@ -26,11 +26,18 @@ class Perception:
     """Hands what robots see to what they compute."""
 
     def __init__(
-        self, episode: Episode, planner: CoveragePlanner, redundancy: RedundancyTracker, timers: Timers
+        self,
+        episode: Episode,
+        planner: CoveragePlanner,
+        redundancy: RedundancyTracker,
+        timers: Timers,
+        remember: bool = False,
     ) -> None:
         self.episode, self.planner, self.redundancy, self.timers = episode, planner, redundancy, timers
         # robot -> the bearing (own frame) at which it last saw a robot a base station reaches:
-        # what a robot cut off from the network remembers of the way back to it
+        # what a robot cut off from the network remembers of the way back to it (`remember`:
+        # only the homing motion's rejoin reads it)
+        self.remember = remember
         self.last_link: dict[int, float] = {}
 
     def observe(self, slots: list[int]) -> None:
@@ -47,10 +54,15 @@ class Perception:
         t1 = time.perf_counter()
         self.planner.observe(views)
         self.redundancy.touch(self.planner.bearings, views)
+        if self.remember:
+            self._remember(views)
+        self.timers.sensing += t1 - t0
+        self.timers.planner += time.perf_counter() - t1
+
+    def _remember(self, views: dict[int, dict[int, float]]) -> None:
+        """Each robot that sees a robot a base station reaches keeps the bearing of the first."""
         hop, robot_at = self.planner.hop, self.episode.robot_at
         for s, v in views.items():
             linked = sorted(o for o in v if o in hop)
             if linked and s in robot_at:
                 self.last_link[robot_at[s]] = v[linked[0]]
-        self.timers.sensing += t1 - t0
-        self.timers.planner += time.perf_counter() - t1

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
+from functools import partial
 from typing import Protocol
 
 from swarmphys.algorithms.coverage import CoveragePlanner
@@ -85,17 +87,14 @@ def rejoin(dep: Deployment, tried: dict[int, int], homing: HomingMoves | None = 
     _, s, t = pairs[0]
     tried[s] = tried.get(s, 0) + 1
     rid, goal = ep.robot_at[s], ep.robot_at[t]
-    ep.moving = {rid}
-    t0 = time.perf_counter()
-    for q in _way_back(ep, pos(goal), rid)[-2::-1]:
-        if goal in ep.camera.neighbours(rid):
-            break
-        dep.controller.move_all({rid: q})
-    dep.timers.physics += time.perf_counter() - t0
-    ep.moving = set()
-    ep.slot_pos[s] = pos(rid)
-    dep.perception.observe([s])
-    dep.live.track([s])
+
+    def drive() -> None:
+        for q in _way_back(ep, pos(goal), rid)[-2::-1]:
+            if goal in ep.camera.neighbours(rid):
+                break
+            dep.controller.move_all({rid: q})
+
+    _drive_alone(dep, s, drive)
     return True
 
 
@@ -113,16 +112,24 @@ def _rejoin_by_memory(dep: Deployment, homing: HomingMoves, cut: set[int], tried
             continue
         tried[s] = tried.get(s, 0) + 1
         watch = {ep.robot_at[t] for t in hop if t in ep.robot_at}
-        ep.moving = {rid}
-        t0 = time.perf_counter()
-        homing.seek_network(rid, memory[rid], watch, tried[s])
-        dep.timers.physics += time.perf_counter() - t0
-        ep.moving = set()
-        ep.slot_pos[s] = ep.world.position(rid)  # the state's bookkeeping, not the robot's
-        dep.perception.observe([s])
-        dep.live.track([s])
+        _drive_alone(dep, s, partial(homing.seek_network, rid, memory[rid], watch, tried[s]))
         return True  # it drove: the fence test runs again, found or not
     return False
+
+
+def _drive_alone(dep: Deployment, s: int, drive: Callable[[], object]) -> None:
+    """The robot of slot s makes a rejoin drive alone; its slot is where it stops (the state's
+    bookkeeping, not the robot's), and it and its neighbours look again."""
+    ep = dep.episode
+    rid = ep.robot_at[s]
+    ep.moving = {rid}
+    t0 = time.perf_counter()
+    drive()
+    dep.timers.physics += time.perf_counter() - t0
+    ep.moving = set()
+    ep.slot_pos[s] = ep.world.position(rid)
+    dep.perception.observe([s])
+    dep.live.track([s])
 
 
 def _way_back(ep: Episode, start: Point, rid: int) -> tuple[Point, ...]:
