@@ -3,8 +3,12 @@
 - `off`: `second_chances = false` (every item a wall stopped is closed: what a plain probe leaves);
 - `one a step`: `second_chances_at_once = 1`, one second chance per base station a deployment
   step, each driven on its own (how second chances ran before several could run at once);
-- `at once`: the default, up to `second_chances_at_once` (32) per base station a step whose
-  drives run apart, driven in the same physics steps; `8 at once` up to 8.
+- `at once, no memory`: up to `second_chances_at_once` (32) per base station a step whose
+  drives run apart, driven in the same physics steps, each driven whatever its robot followed
+  before (`skip_followed_walls = false`);
+- `at once`: the default, the same, and a second chance whose robot already followed all its
+  wall from the same slot closes unrun, a robot's second chance following on for the goals of
+  its other waiting ones (`algorithms.followed`).
 
 Floors: the open hall, a 300 x 200 campus of eight blocks (R = 0.25, r_v = 5, as the scale
 floors), the default room, two peer maps, and the real maps of the bundled collection. The
@@ -31,7 +35,7 @@ from swarmphys.scenario.spec import CoverageParams, RobotSpec, Scenario, validat
 MODES: dict[str, dict[str, Any]] = {
     "off": {"second_chances": False},
     "one a step": {"second_chances_at_once": 1},
-    "8 at once": {"second_chances_at_once": 8},
+    "at once, no memory": {"skip_followed_walls": False},
     "at once": {},
 }
 OPEN = ("hall-100x60", "campus-300x200", "rect-25x20")  # nothing behind their walls
@@ -87,6 +91,7 @@ def rows(names: list[str], done: dict[tuple[str, str], dict[str, Any]]) -> list[
                     "yes" if m["complete"] else "NO",
                     m["steps"],
                     m["physics_steps"],
+                    m["second_chances_followed"],
                     f"{m['physics_steps'] / base:.2f}",
                     f"{m['wall_s']:.1f}",
                     f"{m['wall_s'] / done[(name, 'off')]['wall_s']:.2f}",
@@ -104,9 +109,10 @@ def main() -> None:
     jobs = [(n, mode) for n in names for mode in MODES]
     done = dict(pool_map(one, jobs, a.jobs))
     header = ["floor", "second chances", "robots", "coverage", "complete", "cycles", "physics steps"]
+    header += ["skipped"]
     header += ["physics / off", "wall s", "wall / off"]
     print(table(header, rows(names, done)))
-    for mode in ("one a step", "8 at once", "at once"):
+    for mode in ("one a step", "at once, no memory", "at once"):
         f = [done[(n, mode)]["physics_steps"] / done[(n, "off")]["physics_steps"] for n in names]
         med = statistics.median(f)
         print(f"\n{mode}: physics steps {min(f):.2f}-{max(f):.2f} x those with none (median {med:.2f})")

@@ -11,6 +11,7 @@ from collections.abc import Iterable, Mapping
 
 from swarmphys.algorithms.fence import edge_kinds as classify_edges
 from swarmphys.algorithms.fence import thesis_obstacle
+from swarmphys.algorithms.followed import FollowedWalls
 from swarmphys.algorithms.gaps import gap_bearing, gap_items
 from swarmphys.algorithms.hops import repair_after_loss
 from swarmphys.algorithms.items import EdgeItem, Expansion, GapItem, Item, Outcome
@@ -44,6 +45,7 @@ class ExpansionPlanner(SlotNetwork):
         frontier_only: bool = False,
         second_chances: bool = True,
         screen: bool = False,
+        followed: FollowedWalls | None = None,
     ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
@@ -52,6 +54,8 @@ class ExpansionPlanner(SlotNetwork):
         self.second_chances = second_chances and rules == "swarmphys"
         self.screen = screen  # skip second chances along walls watched both ways (`screen.watched`)
         self.screened = 0  # second chances skipped by the screen
+        # the walls each slot's robot followed: a second chance along one of them closes unrun
+        self.followed = followed
         self.directions = int(directions)
         self.closed: set[Item] = set()
         self._uncovered: dict[tuple[int, int], tuple[int, ...]] = {}  # edge -> its uncovered sides
@@ -227,7 +231,13 @@ class ExpansionPlanner(SlotNetwork):
             keep = (drive.i, drive.j, drive.k) if isinstance(drive, BisectorDrive) else (item.a, item.b)
         # An item's first drives stop at the first wall contact, as the rules always were; its
         # second chance follows the wall on as it deflected the robot, then the other way round.
-        return Expansion(item, self.path_to(driver), drive, keep, self._open.hand(item))
+        hand = self._open.hand(item)
+        also = () if self.followed is None or not hand else self.followed.also(item, driver, self._waiting)
+        return Expansion(item, self.path_to(driver), drive, keep, hand, also)
+
+    def _waiting(self, item: Item) -> bool:
+        """Is `item` waiting for its second chance (given one, not yet tried)?"""
+        return item not in self.closed and self._open.second_chance_given(item)
 
     def accepts(self, outcome: Outcome, exp: Expansion | None = None) -> bool:
         """Does the drive's end become a new slot? (thesis: wherever the body stopped, if there is
@@ -281,9 +291,23 @@ class ExpansionPlanner(SlotNetwork):
                 self.screened += 1
                 self.closed.add(item)
                 return
+            if self._followed_already(item, outcome):
+                self.closed.add(item)  # its robot followed all that wall already
+                return
             self._open.give_second_chance(item, self.hop)
             return
         self.closed.add(item)
+        if hand != 0 and self.followed is not None and outcome.trace is not None:
+            done = self.followed.followed(self._driver(item), outcome.trace, self._waiting)
+            if done:  # their robot has now followed all their walls: they close unrun
+                self.closed.update(done)
+                self._open.remove_later(done)
+
+    def _followed_already(self, item: Item, outcome: Outcome) -> bool:
+        """(walls followed) Record where a wall stopped `item`'s first drive; True when its
+        robot has already followed all the wall its second chance would follow."""
+        mem, trace = self.followed, outcome.trace
+        return mem is not None and trace is not None and mem.stalled(item, self._driver(item), trace)
 
     def defer(self, item: Item) -> bool:
         """A second chance whose drive met another drive of its step (chosen apart, but wall

@@ -7,7 +7,9 @@ from dataclasses import dataclass
 
 from swarmphys.algorithms.placement import Drive
 
-__all__ = ["EdgeItem", "Expansion", "GapItem", "Item", "Outcome", "item_order", "zone"]
+__all__ = ["EdgeItem", "Expansion", "GapItem", "Item", "Outcome", "Trace", "item_order", "zone"]
+
+Vector = tuple[float, float]
 
 
 @dataclass(frozen=True, order=True)
@@ -33,6 +35,20 @@ Item = EdgeItem | GapItem
 
 
 @dataclass(frozen=True)
+class Trace:
+    """What a driver's odometry tells of its drive, from where it started (its slot): where it
+    stopped and its goal; for a wall-following drive also the wall points it passed (a point
+    every R from its first touch) and the most the wall it followed turned away from it (rad:
+    the convex corner of a door frame or a pillar; a room's inner corners turn toward it)."""
+
+    robot: int
+    stop: Vector
+    aim: Vector
+    track: tuple[Vector, ...] = ()
+    turned: float = 0.0
+
+
+@dataclass(frozen=True)
 class Expansion:
     """One deployment the planner asks for: drive `drive`, then push along `path`."""
 
@@ -41,6 +57,9 @@ class Expansion:
     drive: Drive
     keep: tuple[int, ...]  # slots whose links must hold during the drive
     follow: int = 0  # swarmphys: follow a wall that holds the drive short (+1 on the left, -1 right)
+    # (swarmphys, walls followed) where the first drives of the driver's other items waiting for
+    # their second chance stalled: a second chance goes on while any of their goals would
+    also: tuple[Trace, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -57,6 +76,7 @@ class Outcome:
     view: tuple[tuple[int, float], ...] = ()
     goal: float | None = None
     home: float | None = None
+    trace: Trace | None = None  # (swarmphys) a drive a wall stopped, or a second chance: odometry
 
 
 def item_order(item: Item) -> tuple[int, int, int, int]:

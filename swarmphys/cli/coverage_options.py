@@ -45,6 +45,8 @@ _HELP = {
     "wall stopped, push movers round wall corners",
     "screen_second_chances": "(swarmphys rules) no second chance where the first drive met a wall "
     "head on that robots watch both ways",
+    "skip_followed_walls": "(swarmphys rules) no second chance along a wall its robot already "
+    "followed from the same slot, as far both ways",
     "second_chances_at_once": "(swarmphys rules) second chances a step may run at once, their "
     "drives apart (1: one per base station)",
     "source_protocol": "how base stations share a step: a base with no item of its own takes one "

@@ -43,6 +43,7 @@ class WallDrive:
     keep: list[Point]
     release: Point | None
     hand: int
+    also: tuple[tuple[Point, float], ...] = ()  # other goals it follows on for (`WallFollower`)
 
 
 class Controller(Mover):
@@ -88,13 +89,15 @@ class Controller(Mover):
         max_steps: int | None = None,
         give_up: float | None = None,
         inert: Collection[int] = (),
+        also: Sequence[tuple[Point, float]] = (),
     ) -> DriveResult:
         """Drive one robot toward target, sliding along the walls it touches; stop at a robot
         contact, on arrival, when its last link to the `keep` points is about to break, or when
         it stops progressing. With hand +1 / -1 it follows a wall that stalls it (the bug
         algorithm of `wall_follow.WallFollower`) and gives up `give_up` (default GIVE_UP r_v)
-        farther from its goal than where it stalled."""
-        follower, limit = self._follower(rid, target, keep, release, hand, max_steps, give_up, inert)
+        farther from its goal than where it stalled, and from each of the `also` goals than their
+        own stall distances."""
+        follower, limit = self._follower(rid, target, keep, release, hand, max_steps, give_up, inert, also)
         return follower.run(limit)
 
     def wall_drives(self, drives: Sequence[WallDrive], inert: Collection[int] = ()) -> list[DriveResult]:
@@ -103,7 +106,7 @@ class Controller(Mover):
         another (it is on its way, not where the network stands)."""
         drivers = {d.rid for d in drives}
         made = [
-            self._follower(d.rid, d.target, d.keep, d.release, d.hand, None, None, {*inert, *drivers})
+            self._follower(d.rid, d.target, d.keep, d.release, d.hand, None, None, {*inert, *drivers}, d.also)
             for d in drives
         ]
         return run_together(self, [f for f, _ in made], [n for _, n in made])
@@ -118,12 +121,15 @@ class Controller(Mover):
         max_steps: int | None,
         give_up: float | None,
         inert: Collection[int],
+        also: Sequence[tuple[Point, float]] = (),
     ) -> tuple[WallFollower, int]:
         """A wall follower for one drive, and its step budget."""
         start = self.world.position(rid)
         limit = max_steps or self.step_budget(start, target) * (FOLLOW_BUDGET_FACTOR if hand else 1)
         far = self.give_up if give_up is None else give_up
-        follower = WallFollower(self, rid, target, keep, release=release, hand=hand, far=far, inert=inert)
+        follower = WallFollower(
+            self, rid, target, keep, release=release, hand=hand, far=far, inert=inert, also=also
+        )
         return follower, limit
 
     def retrace(self, rid: int, path: tuple[Point, ...]) -> bool:

@@ -33,3 +33,4 @@ class DriveResult:
     stalled: bool = False  # a wall held it short of its goal: it stopped progressing against it
     rounded: bool = False  # after stalling it followed the wall and got closer to the goal (Bug2)
     path: tuple[Point, ...] = ()  # where it went (wall follower): start, a point every R, the end
+    turned: float = 0.0  # (wall follower) the most the wall it followed turned away from it (rad)

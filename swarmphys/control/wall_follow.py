@@ -17,6 +17,7 @@ import math
 from collections.abc import Collection, Sequence
 from enum import Enum
 
+from swarmphys.algorithms.followed import STRAIGHT_TURN
 from swarmphys.control.mover import Mover
 from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.control.rules import (
@@ -85,9 +86,13 @@ class WallFollower:
         hand: int,
         far: float,
         inert: Collection[int],
+        also: Sequence[tuple[Point, float]] = (),
     ) -> None:
         self.m, self.rid, self.target, self.keep = m, rid, target, keep
         self.release, self.hand, self.far, self.inert = release, hand, far, inert
+        # other goals and the distances at which walls stalled drives toward them: it goes on
+        # while any of them is within its stall distance plus `far` (`algorithms.followed`)
+        self.also = tuple(also)
         self.speed = m.robot.max_speed(m.world.dt)
         self.status = DriveStatus.STUCK
         self.mode = Mode.HEADING
@@ -97,6 +102,9 @@ class WallFollower:
         self.wedged = 0  # steps without motion while following
         self.stall_d = math.inf  # its distance to the goal where it stalled
         self.turned = 0.0  # how far the wall it follows has turned away (rad)
+        # the most the wall turned away from it after turning toward it least (a convex corner
+        # after a room's inner one still counts), over the whole drive; and that least
+        self.turned_most, self._least = 0.0, 0.0
         self.turns, self.armed = 1, True  # once the other way round, from where it gave up
         self.normal: Vector | None = None  # the normal of the wall it follows
         self.first: Point | None = None  # where it first touched a wall
@@ -136,6 +144,7 @@ class WallFollower:
             self.stalled,
             self.rounded,
             tuple(self.path),
+            self.turned_most,
         )
 
     # -- one physics step --------------------------------------------------------------------
@@ -209,6 +218,8 @@ class WallFollower:
             normal[0] * n[1] - normal[1] * n[0], normal[0] * n[0] + normal[1] * n[1]
         )
         self.normal = normal = n
+        self._least = min(self._least, self.turned)
+        self.turned_most = max(self.turned_most, self.turned - self._least)
         t = (-normal[1] * self.hand, normal[0] * self.hand)  # along the wall
         speed = self.speed
         v = (speed * (t[0] - WALL_PRESS * normal[0]), speed * (t[1] - WALL_PRESS * normal[1]))
@@ -243,17 +254,25 @@ class WallFollower:
         moved = math.dist(self.m.world.position(self.rid), p)
         self.wedged = self.wedged + 1 if moved < STILL * R else 0
         self.armed = self.armed or dist < self.stall_d + R  # (back) near where it stalled
-        if self.wedged > WEDGED_STEPS or (self.armed and dist > self.stall_d + self.far):
+        if self.wedged > WEDGED_STEPS or (self.armed and dist > self.stall_d + self.far and self._led_off(p)):
             if self.turns == 0:
                 return True  # wedged, or the wall leads away from the goal, both ways round
             self._turn_round()
         return False
 
+    def _led_off(self, p: Point) -> bool:
+        """Has the wall led it `far` farther than their stall distances from the `also` goals?
+        Once the wall has turned away by STRAIGHT_TURN they no longer count: the wall will not
+        be remembered for them (`algorithms.followed`), so only its own goal keeps it going."""
+        if self.turned_most >= STRAIGHT_TURN:
+            return True
+        return all(math.dist(p, g) > d + self.far for g, d in self.also)
+
     def _turn_round(self) -> None:
         """Follow the wall the other way round (once), disarmed until back near where it stalled."""
         self.turns -= 1
         self.hand = -self.hand
-        self.wedged, self.turned, self.armed = 0, 0.0, False
+        self.wedged, self.turned, self.armed, self._least = 0, 0.0, False, 0.0
 
     def _head_on(self, dist: float, pressed_still: bool) -> bool:
         """Heading for the goal: a drive that stops progressing, or is pushed still against
@@ -271,6 +290,7 @@ class WallFollower:
         touches no wall to follow. The hand turns if it slid clockwise round the obstacle."""
         w = self.m.world
         self.mode, self.stall_d, self.wedged, self.turned = Mode.FOLLOWING, dist, 0, 0.0
+        self._least = 0.0
         n = w.wall_normal(self.rid, margin=WALL_REACH)
         if n is None:
             return False

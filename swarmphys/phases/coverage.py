@@ -22,12 +22,13 @@ import networkx as nx
 import numpy as np
 
 from swarmphys.algorithms.coverage import CoveragePlanner
+from swarmphys.algorithms.followed import FOLLOWED_TOL, FollowedWalls
 from swarmphys.algorithms.redundancy import RedundancyTracker
 from swarmphys.analysis import metrics
 from swarmphys.analysis.assess import analyse
 from swarmphys.analysis.footprints import Footprints
 from swarmphys.bodies.disc import DiscRobot
-from swarmphys.control.drives import Controller
+from swarmphys.control.drives import GIVE_UP, Controller
 from swarmphys.control.homing import Homing
 from swarmphys.phases.budget import budget_for
 from swarmphys.phases.deployment import MIN_ROOM, Deployment
@@ -64,6 +65,30 @@ def angle_tolerance(bearing_noise: float) -> float:
     return max(1e-9, 3.0 * math.sqrt(2.0) * bearing_noise)
 
 
+def _planner(scn: Scenario, disc: DiscRobot, incremental: bool, tol: float) -> CoveragePlanner:
+    """The coverage planner the scenario's [coverage] table asks for."""
+    cov = scn.coverage
+    return CoveragePlanner(
+        cov.rules,
+        cov.directions,
+        cov.seed,
+        incremental,
+        angle_tol=tol,
+        frontier_only=cov.frontier_only,
+        protocol=cov.source_protocol,
+        # a robot that moves farther than its own size in a physics step cannot follow a wall
+        # on its touch ring: it gets no wall-following drives (tiny robots, see DiscRobot.fast)
+        second_chances=cov.second_chances and not disc.fast,
+        screen=cov.screen_second_chances,
+        second_chances_at_once=cov.second_chances_at_once,
+        followed=(
+            FollowedWalls(GIVE_UP * scn.robot.visibility, FOLLOWED_TOL * scn.robot.radius)
+            if cov.skip_followed_walls
+            else None
+        ),
+    )
+
+
 class CoveragePhase:
     """The coverage loop's parts on one episode: planner, controller, deployment, removal,
     failures and junction relaxation, and the loop's own counters."""
@@ -83,20 +108,7 @@ class CoveragePhase:
         self.scn = scn
         disc = DiscRobot(scn.robot.radius, min_travel=_MIN_TRAVEL * scn.robot.visibility)
         tol = angle_tolerance(cov.bearing_noise)
-        self.planner = CoveragePlanner(
-            cov.rules,
-            cov.directions,
-            cov.seed,
-            incremental,
-            angle_tol=tol,
-            frontier_only=cov.frontier_only,
-            protocol=cov.source_protocol,
-            # a robot that moves farther than its own size in a physics step cannot follow a wall
-            # on its touch ring: it gets no wall-following drives (tiny robots, see DiscRobot.fast)
-            second_chances=cov.second_chances and not disc.fast,
-            screen=cov.screen_second_chances,
-            second_chances_at_once=cov.second_chances_at_once,
-        )
+        self.planner = _planner(scn, disc, incremental, tol)
         self.episode = ep = Episode(
             scn, disc, self.planner, on_snapshot=on_snapshot, every=every, hooks=hooks
         )
@@ -395,6 +407,7 @@ def _metrics(
         "physics_steps": ep.world.steps,
         "drives_rejected": phase.deployment.rejected,
         "second_chances_screened": planner.screened,
+        "second_chances_followed": 0 if planner.followed is None else planner.followed.skipped,
         "first_drives": phase.first_drives,
         "second_chance_drives": phase.second_chance_drives,
         "second_chance_steps": phase.second_chance_steps,

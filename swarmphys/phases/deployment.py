@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from swarmphys.algorithms.coverage import CoveragePlanner, Expansion, Outcome
+from swarmphys.algorithms.items import Trace
 from swarmphys.analysis.footprints import Footprints
 from swarmphys.control.drives import Controller
 from swarmphys.control.result import DriveResult, DriveStatus
@@ -27,7 +28,7 @@ from swarmphys.phases.homing_moves import HomingMoves
 from swarmphys.phases.live import LiveCoverage
 from swarmphys.phases.perception import Perception, Timers
 from swarmphys.phases.second_chances import drive_together
-from swarmphys.phases.trial import Placed, Trial
+from swarmphys.phases.trial import Placed, Trial, also_goals
 from swarmphys.world.sensing import wrap_angle
 
 __all__ = ["MIN_ROOM", "Deployment", "Placed", "Trial"]
@@ -233,22 +234,38 @@ class Deployment:
         # and (for robots tiny against r_v) at least MIN_ROOM r_v: a place a step away from the
         # old one adds nothing to the network.
         radius, visibility = ep.scn.robot.radius, ep.scn.robot.visibility
+        walled = status == DriveStatus.WALL and not exp.follow
+        view, goal, home = (
+            self.stop_view(driver, trial.goal, trial.start)
+            if walled and self.planner.screen
+            else ((), None, None)
+        )
         outcome = Outcome(
             status,
             res.travelled >= max(4.0 * radius, MIN_ROOM * visibility),
             tuple(s * 2 * math.pi / ep.world.touch_sensors for s in res.wall_sensors),
             res.stalled,
             self.seen(driver, None if trial.from_base else trial.driver_slot, away) if exp.follow else (),
-            *(
-                self.stop_view(driver, trial.goal, trial.start)
-                if status == DriveStatus.WALL and not exp.follow and self.planner.screen
-                else ((), None, None)
-            ),
+            view,
+            goal,
+            home,
+            self.trace(trial, res) if exp.follow or walled else None,
         )
         # A drive stopped by a dead body stays where it stopped, under both rule sets: the dead
         # robot stood where a robot was needed, and its replacement takes the place beside it.
         accepted = outcome.room if status == DriveStatus.INERT else self.planner.accepts(outcome, exp)
         return outcome, accepted
+
+    def trace(self, trial: Trial, res: DriveResult) -> Trace | None:
+        """(walls followed, `algorithms.followed`) What the driver's odometry tells of its drive,
+        from where it started: where it stopped, its goal, the wall points it passed."""
+        if self.planner.followed is None:
+            return None
+        sx, sy = trial.start
+        x, y = self.episode.world.position(trial.driver)
+        gx, gy = trial.goal
+        track = tuple((px - sx, py - sy) for px, py in res.path[1:])
+        return Trace(trial.driver, (x - sx, y - sy), (gx - sx, gy - sy), track, res.turned)
 
     def record(self, trial: Trial, outcome: Outcome, accepted: bool) -> None:
         """The planner learns the outcome: an accepted item closes; a rejected one is closed,
@@ -282,7 +299,13 @@ class Deployment:
         if exp.follow:  # a second chance: slide along and follow the walls it meets
             self.note_follow(driver)
             return self.controller.wall_drive(
-                driver, goal, keep, release=release, hand=exp.follow, inert=ep.dead.keys()
+                driver,
+                goal,
+                keep,
+                release=release,
+                hand=exp.follow,
+                inert=ep.dead.keys(),
+                also=also_goals(exp, driver, ep.world.position(driver)),
             )
         if self.homing is not None:
             return self.homing.test_drive(exp, driver, keep_all, from_base)

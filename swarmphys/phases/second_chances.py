@@ -20,7 +20,7 @@ from swarmphys.control.drives import Controller, WallDrive
 from swarmphys.control.result import DriveResult, DriveStatus
 from swarmphys.phases.episode import Episode
 from swarmphys.phases.perception import Perception, Timers
-from swarmphys.phases.trial import Placed, Trial
+from swarmphys.phases.trial import Placed, Trial, also_goals
 
 __all__ = ["drive_together"]
 
@@ -54,7 +54,20 @@ def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
     for t in trials:
         dep.note_follow(t.driver)
     ep.moving = {t.driver for t in trials}
-    drives = [WallDrive(t.driver, t.goal, t.keep, ep.bases.get(t.exp.path[-1]), t.exp.follow) for t in trials]
+    # The other drivers of the step hold no link while they drive, but their slots do: they come
+    # back to them, so a place one of those sees is not beyond the network.
+    slots = [(t.driver, t.start) for t in trials if not t.from_base]
+    drives = [
+        WallDrive(
+            t.driver,
+            t.goal,
+            [*t.keep, *(p for d, p in slots if d != t.driver)],
+            ep.bases.get(t.exp.path[-1]),
+            t.exp.follow,
+            also_goals(t.exp, t.driver, t.start),
+        )
+        for t in trials
+    ]
     results = dep.controller.wall_drives(drives, inert=ep.dead.keys())
     judged = _judge_all(dep, trials, results)
     back = _go_back_all(

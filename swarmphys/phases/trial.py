@@ -3,11 +3,12 @@ slot it made (`Placed`)."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from swarmphys.algorithms.coverage import Expansion, Outcome
 
-__all__ = ["Placed", "Trial"]
+__all__ = ["Placed", "Trial", "also_goals"]
 
 Point = tuple[float, float]
 
@@ -38,3 +39,15 @@ class Placed:
     outcome: Outcome
     from_base: bool
     path: tuple[Point, ...] = ()  # where a wall-following drive went (to retrace)
+
+
+def also_goals(exp: Expansion, driver: int, start: Point) -> tuple[tuple[Point, float], ...]:
+    """(walls followed) The goals of the driver's other waiting second chances, where it stands
+    now (their first drives started from this slot too), each with the distance from it at
+    which a wall stalled that drive: odometry of the same robot only."""
+    sx, sy = start
+    return tuple(
+        ((sx + t.aim[0], sy + t.aim[1]), math.hypot(t.aim[0] - t.stop[0], t.aim[1] - t.stop[1]))
+        for t in exp.also
+        if t.robot == driver
+    )

@@ -94,6 +94,10 @@ class CoverageParams:
     # the network watches both ways (CoveragePlanner's screen, `coverage._watched`); off by
     # default: it saves drives but loses rooms behind doors on real maps (README "Rules")
     screen_second_chances: bool = False
+    # (swarmphys rules) no second chance for an item whose robot, from the same slot, already
+    # followed all the wall its drive would follow, a wall that never turned away from it
+    # (`algorithms.followed`: its own odometry only)
+    skip_followed_walls: bool = True
     # (swarmphys rules) second chances a deployment step may run at once, their drives apart (no
     # slot of one beside a slot of another); 1: one per base station a step
     second_chances_at_once: int = 32
@@ -233,6 +237,7 @@ def _check_coverage(file: str, cov: CoverageParams) -> None:
         "relax_junction",
         "second_chances",
         "screen_second_chances",
+        "skip_followed_walls",
     ):
         boolean(file, f"coverage.{key}", getattr(cov, key))
     if cov.source_protocol is not None:

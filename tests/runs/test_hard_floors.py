@@ -203,7 +203,10 @@ def test_in_an_open_room_the_screen_skips_second_chances_and_changes_nothing_els
 
     runs = {}
     for screen in (True, False):
-        scn = load_scenario("rect-25x20", screen_second_chances=screen, second_chances_at_once=1)
+        # the screen alone: the walls followed before would close some of the same items
+        scn = load_scenario(
+            "rect-25x20", screen_second_chances=screen, second_chances_at_once=1, skip_followed_walls=False
+        )
         sim = CoveragePhase(scn)
         followed = []
         try_ = sim.deployment.try_drive

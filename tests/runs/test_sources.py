@@ -331,3 +331,24 @@ def test_footprints_compare_whole_drives_but_pushes_at_one_instant() -> None:
     fp.own(1, base=10)  # a step of one expansion records nothing
     fp.end(1)
     assert fp.drive_gaps == [1.0] and fp.push_gaps == [4.0]
+
+
+def test_a_second_chance_counts_the_slots_of_its_steps_other_drivers_as_the_network() -> None:
+    """Mistake caught: the drivers of a step of second chances are away from their slots, so a
+    wall follower that reached a place only another driver's slot sees was cut off from the
+    network and became a slot there (this open hall has nothing behind its walls: 22 robots
+    instead of 16). Their slots hold links for it, as they do once the drivers are back."""
+    sim = CoveragePhase(_hall("share"))
+    placed: list[Expansion] = []
+    place = sim.deployment.place
+
+    def spy(trial, res, outcome, accepted):
+        placed.append(trial.exp)
+        return place(trial, res, outcome, accepted)
+
+    sim.deployment.place = spy
+    assert sim.run() == (True, "")
+    m = assess(sim, True, "", 0.0).metrics
+    assert m["second_chance_drives"] > 10 and m["coverage_fraction"] == 1.0
+    assert not [e for e in placed if e.follow]  # no second chance placed a robot
+    assert m["robots"] == 16
