@@ -25,7 +25,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from swarmphys.algorithms.expansion import ExpansionPlanner
-from swarmphys.algorithms.followed import FollowedWalls
 from swarmphys.algorithms.items import EdgeItem, Expansion, GapItem, Item, Outcome, zone
 from swarmphys.algorithms.open_items import Entry
 from swarmphys.algorithms.share import Share, Step, beside
@@ -53,7 +52,8 @@ class CoveragePlanner(ExpansionPlanner):
     fictitious exceptions (8.1.4); `protocol` how several base stations share a step ("share",
     the swarmphys default, or "closest", the thesis's, 8.1.5); `second_chances` (swarmphys) a
     wall-following retry of wall-stopped items; `screen` skips those along watched walls;
-    `followed` (swarmphys) closes unrun those along walls their robot already followed."""
+    `followed` (swarmphys; the wall follower's give-up distance and the stall tolerance, metres)
+    closes unrun those along walls their robot already followed (`algorithms.followed`)."""
 
     def __init__(
         self,
@@ -67,7 +67,7 @@ class CoveragePlanner(ExpansionPlanner):
         second_chances: bool = True,
         screen: bool = False,
         second_chances_at_once: int = 1,
-        followed: FollowedWalls | None = None,
+        followed: tuple[float, float] | None = None,
     ) -> None:
         super().__init__(
             rules, directions, seed, incremental, angle_tol, frontier_only, second_chances, screen, followed

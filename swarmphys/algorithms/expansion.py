@@ -45,7 +45,7 @@ class ExpansionPlanner(SlotNetwork):
         frontier_only: bool = False,
         second_chances: bool = True,
         screen: bool = False,
-        followed: FollowedWalls | None = None,
+        followed: tuple[float, float] | None = None,
     ) -> None:
         if rules not in RULES:
             raise ValueError(f"rules must be one of {RULES}, got {rules!r}")
@@ -54,8 +54,9 @@ class ExpansionPlanner(SlotNetwork):
         self.second_chances = second_chances and rules == "swarmphys"
         self.screen = screen  # skip second chances along walls watched both ways (`screen.watched`)
         self.screened = 0  # second chances skipped by the screen
-        # the walls each slot's robot followed: a second chance along one of them closes unrun
-        self.followed = followed
+        # the walls each slot's robot followed (`followed`: the wall follower's give-up distance
+        # and the stall tolerance, metres): a second chance along one of them closes unrun
+        self.followed = None if followed is None else FollowedWalls(*followed)
         self.directions = int(directions)
         self.closed: set[Item] = set()
         self._uncovered: dict[tuple[int, int], tuple[int, ...]] = {}  # edge -> its uncovered sides

@@ -22,7 +22,7 @@ import networkx as nx
 import numpy as np
 
 from swarmphys.algorithms.coverage import CoveragePlanner
-from swarmphys.algorithms.followed import FOLLOWED_TOL, FollowedWalls
+from swarmphys.algorithms.followed import FOLLOWED_TOL
 from swarmphys.algorithms.redundancy import RedundancyTracker
 from swarmphys.analysis import metrics
 from swarmphys.analysis.assess import analyse
@@ -82,7 +82,7 @@ def _planner(scn: Scenario, disc: DiscRobot, incremental: bool, tol: float) -> C
         screen=cov.screen_second_chances,
         second_chances_at_once=cov.second_chances_at_once,
         followed=(
-            FollowedWalls(GIVE_UP * scn.robot.visibility, FOLLOWED_TOL * scn.robot.radius)
+            (GIVE_UP * scn.robot.visibility, FOLLOWED_TOL * scn.robot.radius)
             if cov.skip_followed_walls
             else None
         ),

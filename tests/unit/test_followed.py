@@ -93,7 +93,7 @@ def test_only_the_same_robots_straight_walls_are_remembered() -> None:
 
 
 def test_the_planner_closes_a_second_chance_its_robot_already_followed_unrun() -> None:
-    p = CoveragePlanner("swarmphys", directions=4, seed=3, followed=FollowedWalls(FAR, TOL))
+    p = CoveragePlanner("swarmphys", directions=4, seed=3, followed=(FAR, TOL))
     p.new_slot(base=True)
     p.observe({1: {}})
     first = [p.next_expansion() for _ in range(4)]
