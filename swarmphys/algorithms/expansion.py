@@ -7,7 +7,7 @@ outcome teaches (a side tried once stays closed; retries and second chances, swa
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 
 from swarmphys.algorithms.fence import edge_kinds as classify_edges
 from swarmphys.algorithms.fence import thesis_obstacle
@@ -233,12 +233,25 @@ class ExpansionPlanner(SlotNetwork):
         # An item's first drives stop at the first wall contact, as the rules always were; its
         # second chance follows the wall on as it deflected the robot, then the other way round.
         hand = self._open.hand(item)
-        also = () if self.followed is None or not hand else self.followed.also(item, driver, self._waiting)
+        also = (
+            ()
+            if self.followed is None or not hand
+            else self.followed.also(item, driver, self._waiting_at(driver))
+        )
         return Expansion(item, self.path_to(driver), drive, keep, hand, also)
 
-    def _waiting(self, item: Item) -> bool:
-        """Is `item` waiting for its second chance (given one, not yet tried)?"""
-        return item not in self.closed and self._open.second_chance_given(item)
+    def _waiting_at(self, slot: int) -> Callable[[Item], bool]:
+        """Is an item waiting for its second chance (given one, not yet tried), driven from
+        `slot`? (A fence side's driver is its end nearer a base in hops, which can change.)"""
+
+        def waiting(item: Item) -> bool:
+            return (
+                item not in self.closed
+                and self._open.second_chance_given(item)
+                and self._driver(item) == slot
+            )
+
+        return waiting
 
     def accepts(self, outcome: Outcome, exp: Expansion | None = None) -> bool:
         """Does the drive's end become a new slot? (thesis: wherever the body stopped, if there is
@@ -299,7 +312,8 @@ class ExpansionPlanner(SlotNetwork):
             return
         self.closed.add(item)
         if hand != 0 and self.followed is not None and outcome.trace is not None:
-            done = self.followed.followed(self._driver(item), outcome.trace, self._waiting)
+            slot = self._driver(item)
+            done = self.followed.followed(slot, outcome.trace, self._waiting_at(slot))
             if done:  # their robot has now followed all their walls: they close unrun
                 self.closed.update(done)
                 self._open.remove_later(done)
@@ -365,6 +379,8 @@ class ExpansionPlanner(SlotNetwork):
         if s in self.bases:
             raise ValueError(f"slot {s} is a base station: it cannot leave")
         made = self.made_by.pop(s, None)
+        if reopen and self.followed is not None:
+            self.followed.forget()  # a robot failed: a wall once seen all along may not be now
         if reopen and made is not None:
             self.closed.discard(made)
             self._open.forget_second_chance(made)  # its slot is gone: its drives start afresh

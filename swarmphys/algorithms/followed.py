@@ -22,8 +22,9 @@ __all__ = ["FOLLOWED_TOL", "STRAIGHT_TURN", "FollowedWalls", "covers"]
 
 Vector = tuple[float, float]
 
-# (R) a stall this close to a point of a followed wall lies on that wall: the wall follower
-# records a point every R while it touches a wall, so consecutive points are about R apart
+# (R) a stop this close to a point of a followed wall lies on that wall: the wall follower
+# records a point every R while it presses on the wall it follows (and where it turns round),
+# so consecutive points are about R apart
 FOLLOWED_TOL = 2.0
 # (rad) a followed wall that turned away from the follower by this much anywhere (half the wall
 # follower's CONVEX_TURN: it leaves a wall that turned by that much once nearer its goal) may
@@ -101,6 +102,12 @@ class FollowedWalls:
         toward its goal would follow?"""
         held = self.tracks.get(slot)
         return held is not None and held[0] == trace.robot and covers(held[1], trace, self.far, self.tol)
+
+    def forget(self) -> None:
+        """Everything: a robot failed, and a wall that robots saw all along may now lead to a
+        place nobody sees (a followed wall also stood for "no edge of coverage along it")."""
+        self.tracks.clear()
+        self.stalls.clear()
 
     def also(self, item: Item, slot: int, waiting: Callable[[Item], bool]) -> tuple[Trace, ...]:
         """Where the first drives of the other items of `slot` still `waiting` for their second

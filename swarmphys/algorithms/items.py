@@ -37,9 +37,10 @@ Item = EdgeItem | GapItem
 @dataclass(frozen=True)
 class Trace:
     """What a driver's odometry tells of its drive, from where it started (its slot): where it
-    stopped and its goal; for a wall-following drive also the wall points it passed (a point
-    every R from its first touch) and the most the wall it followed turned away from it (rad:
-    the convex corner of a door frame or a pillar; a room's inner corners turn toward it)."""
+    stopped and the goal it aimed at; for a wall-following drive also where it pressed on the wall
+    it followed (a point every R, and where it turned round) and the most that wall turned away
+    from it (rad: the convex corner of a door frame or a pillar; a room's inner corners turn
+    toward it). In the robot's own odometric frame (`Deployment.trace`)."""
 
     robot: int
     stop: Vector
@@ -58,7 +59,8 @@ class Expansion:
     keep: tuple[int, ...]  # slots whose links must hold during the drive
     follow: int = 0  # swarmphys: follow a wall that holds the drive short (+1 on the left, -1 right)
     # (swarmphys, walls followed) where the first drives of the driver's other items waiting for
-    # their second chance stalled: a second chance goes on while any of their goals would
+    # their second chance stopped, and their goals: a second chance follows its wall on while a
+    # follower toward any of those goals would still go on
     also: tuple[Trace, ...] = ()
 
 

@@ -34,3 +34,4 @@ class DriveResult:
     rounded: bool = False  # after stalling it followed the wall and got closer to the goal (Bug2)
     path: tuple[Point, ...] = ()  # where it went (wall follower): start, a point every R, the end
     turned: float = 0.0  # (wall follower) the most the wall it followed turned away from it (rad)
+    wall_track: tuple[Point, ...] = ()  # (wall follower) where it pressed on the wall it followed

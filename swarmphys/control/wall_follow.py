@@ -105,6 +105,9 @@ class WallFollower:
         # the most the wall turned away from it after turning toward it least (a convex corner
         # after a room's inner one still counts), over the whole drive; and that least
         self.turned_most, self._least = 0.0, 0.0
+        # where it pressed on the wall it followed: a point every R while following and at each
+        # turn round (the walls followed memory's track, `algorithms.followed`)
+        self.wall_track: list[Point] = []
         self.turns, self.armed = 1, True  # once the other way round, from where it gave up
         self.normal: Vector | None = None  # the normal of the wall it follows
         self.first: Point | None = None  # where it first touched a wall
@@ -135,6 +138,8 @@ class WallFollower:
         here = w.position(self.rid)
         self.path.append(here)
         walls = tuple(sorted({t.sensor for t in w.touching_walls(self.rid)}))
+        if self.mode is Mode.FOLLOWING and walls:
+            self._on_wall(True)
         return DriveResult(
             self.status,
             math.dist(self.start, here),
@@ -145,6 +150,7 @@ class WallFollower:
             self.rounded,
             tuple(self.path),
             self.turned_most,
+            tuple(self.wall_track),
         )
 
     # -- one physics step --------------------------------------------------------------------
@@ -212,7 +218,10 @@ class WallFollower:
         """Along the wall it follows at full speed, pressing into it; the turn of the wall's
         normal since the last step adds to `turned`."""
         normal = self.normal
-        n = self.m.world.wall_normal(self.rid, margin=WALL_REACH) or normal
+        touching = self.m.world.wall_normal(self.rid, margin=WALL_REACH)
+        if touching is not None:
+            self._on_wall(False)
+        n = touching or normal
         assert n is not None and normal is not None
         self.turned += self.hand * math.atan2(
             normal[0] * n[1] - normal[1] * n[0], normal[0] * n[0] + normal[1] * n[1]
@@ -268,8 +277,16 @@ class WallFollower:
             return True
         return all(math.dist(p, g) > d + self.far for g, d in self.also)
 
+    def _on_wall(self, always: bool) -> None:
+        """Record where it presses on the wall it follows (R after the last such point, or
+        `always`: where it turns round or ends)."""
+        p = self.m.world.position(self.rid)
+        if always or not self.wall_track or math.dist(p, self.wall_track[-1]) >= self.m.robot.radius:
+            self.wall_track.append(p)
+
     def _turn_round(self) -> None:
         """Follow the wall the other way round (once), disarmed until back near where it stalled."""
+        self._on_wall(True)
         self.turns -= 1
         self.hand = -self.hand
         self.wedged, self.turned, self.armed, self._least = 0, 0.0, False, 0.0

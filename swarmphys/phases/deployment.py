@@ -71,6 +71,7 @@ class Deployment:
         # None: the ideal motion (the controller drives to the goal's world point)
         self.homing = homing
         self._drivers: set[int] = set()  # the robots that test-drove this step (homing)
+        self._origins: dict[int, Point] = {}  # (walls followed) each robot's odometric origin
 
     def sample(self) -> None:
         """The physics-step hook's part: where the bodies of a step of several expansions are."""
@@ -258,14 +259,20 @@ class Deployment:
 
     def trace(self, trial: Trial, res: DriveResult) -> Trace | None:
         """(walls followed, `algorithms.followed`) What the driver's odometry tells of its drive,
-        from where it started: where it stopped, its goal, the wall points it passed."""
+        in its own odometric frame (from where it stood at its first such drive, so that a slot
+        that moves under it since does not shift what it remembers): where it stopped, the goal
+        it aimed at (without the controller's miss), the wall points it pressed on."""
         if self.planner.followed is None:
             return None
-        sx, sy = trial.start
+        ox, oy = self.origin(trial.driver, trial.start)
         x, y = self.episode.world.position(trial.driver)
-        gx, gy = trial.goal
-        track = tuple((px - sx, py - sy) for px, py in res.path[1:])
-        return Trace(trial.driver, (x - sx, y - sy), (gx - sx, gy - sy), track, res.turned)
+        gx, gy = trial.ideal
+        track = tuple((px - ox, py - oy) for px, py in res.wall_track)
+        return Trace(trial.driver, (x - ox, y - oy), (gx - ox, gy - oy), track, res.turned)
+
+    def origin(self, driver: int, start: Point) -> Point:
+        """The origin of the driver's odometric frame: where it stood at its first traced drive."""
+        return self._origins.setdefault(driver, start)
 
     def record(self, trial: Trial, outcome: Outcome, accepted: bool) -> None:
         """The planner learns the outcome: an accepted item closes; a rejected one is closed,
@@ -305,7 +312,7 @@ class Deployment:
                 release=release,
                 hand=exp.follow,
                 inert=ep.dead.keys(),
-                also=also_goals(exp, driver, ep.world.position(driver)),
+                also=also_goals(exp, driver, self.origin(driver, ep.world.position(driver))),
             )
         if self.homing is not None:
             return self.homing.test_drive(exp, driver, keep_all, from_base)

@@ -24,6 +24,8 @@ from swarmphys.phases.trial import Placed, Trial, also_goals
 
 __all__ = ["drive_together"]
 
+Point = tuple[float, float]
+
 
 class Deployment(Protocol):
     """What the batch needs of `deployment.Deployment`: its test drive's parts and its world."""
@@ -40,6 +42,7 @@ class Deployment(Protocol):
     def place(self, trial: Trial, res: DriveResult, outcome: Outcome, accepted: bool) -> Placed: ...
     def held_back(self, driver: int, slot: int, stay: bool) -> bool: ...
     def note_follow(self, driver: int) -> None: ...
+    def origin(self, driver: int, start: Point) -> Point: ...
     def homes(self, driver: int) -> bool: ...
     def go_back(
         self, driver: int, slot: int, from_base: bool, path: tuple[tuple[float, float], ...], stay: bool
@@ -64,7 +67,7 @@ def drive_together(dep: Deployment, exps: list[Expansion]) -> list[Placed]:
             [*t.keep, *(p for d, p in slots if d != t.driver)],
             ep.bases.get(t.exp.path[-1]),
             t.exp.follow,
-            also_goals(t.exp, t.driver, t.start),
+            also_goals(t.exp, t.driver, dep.origin(t.driver, t.start)),
         )
         for t in trials
     ]

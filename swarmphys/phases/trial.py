@@ -41,13 +41,13 @@ class Placed:
     path: tuple[Point, ...] = ()  # where a wall-following drive went (to retrace)
 
 
-def also_goals(exp: Expansion, driver: int, start: Point) -> tuple[tuple[Point, float], ...]:
-    """(walls followed) The goals of the driver's other waiting second chances, where it stands
-    now (their first drives started from this slot too), each with the distance from it at
-    which a wall stalled that drive: odometry of the same robot only."""
-    sx, sy = start
+def also_goals(exp: Expansion, driver: int, origin: Point) -> tuple[tuple[Point, float], ...]:
+    """(walls followed) The goals of the driver's other waiting second chances, from the origin
+    of its odometric frame (`Deployment.origin`), each with the distance from it at which a wall
+    stopped that item's first drive: odometry of the same robot only."""
+    ox, oy = origin
     return tuple(
-        ((sx + t.aim[0], sy + t.aim[1]), math.hypot(t.aim[0] - t.stop[0], t.aim[1] - t.stop[1]))
+        ((ox + t.aim[0], oy + t.aim[1]), math.hypot(t.aim[0] - t.stop[0], t.aim[1] - t.stop[1]))
         for t in exp.also
         if t.robot == driver
     )

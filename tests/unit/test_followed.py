@@ -125,7 +125,9 @@ def test_a_wall_follower_follows_on_for_another_goal_and_gives_up_where_that_one
         w.add_robot(1, *DiscRobot(R).build((0.0, 0.0), 0.0))
         res = Controller(w, DiscRobot(R), RV).wall_drive(1, goal, [], hand=1, also=also)
         assert res.status == "stuck" and res.stalled and not res.rounded
-        xs = [p[0] for p in res.path]
+        # the remembered track: where it pressed on the wall, from its stall to where it turned
+        assert res.wall_track and all(abs(y - (1.0 - R)) < 0.05 * R for _, y in res.wall_track)
+        xs = [p[0] for p in res.wall_track]
         ends.append((min(xs), max(xs)))
     (lo0, hi0), (lo1, hi1) = ends
     # alone it turns where it is GIVE_UP r_v farther from its own goal, both ways
