@@ -6,9 +6,9 @@ the wall never turned away from it (no door frame or corner it could have rounde
 would pass only where it has been and drive back: the item closes unrun (beyond the thesis;
 its 9.3 narrow passages, left as future work in 11.2).
 
-Everything here is the robot's own odometry, relative to where each drive started (its slot):
-where its first drive stopped, its goal, the wall points of its earlier drives. No bearing of
-another robot and no world point enters it."""
+Everything here is the robot's own odometry, in its own odometric frame (`Trace`): where its
+first drive stopped, its goal, the wall points of its earlier drives. No bearing of another
+robot and no world point enters it."""
 
 from __future__ import annotations
 
@@ -34,28 +34,28 @@ STRAIGHT_TURN = math.pi / 6
 
 def covers(tracks: Sequence[Sequence[Vector]], stall: Trace, far: float, tol: float) -> bool:
     """Would a wall-following drive from `stall.stop` toward `stall.aim` follow only wall that
-    `tracks` (the wall points of earlier drives, same origin) already followed? Their points
-    that join the stop, each within `tol` of the next, must reach on each side of the line from
+    `tracks` (the wall points of earlier drives, same frame) already followed? The points joined
+    to the stop, each within `tol` of the one before, must reach on each side of the line from
     the stop to the goal a point `far` farther from the goal than the stop (less `tol`): the
     drive gives up there."""
     px, py = stall.stop
     gx, gy = stall.aim
-    points = [q for t in tracks for q in t]
-    joined = [q for q in points if math.hypot(q[0] - px, q[1] - py) <= tol]
-    if not joined:
-        return False
-    reach = math.hypot(gx - px, gy - py) + far - tol
+    reach = stall.distance + far - tol
+    rest = [q for t in tracks for q in t]
+    front = [stall.stop]
     sides: set[float] = set()
-    rest = [q for q in points if q not in joined]
-    while joined:  # the points joined to the stop, a flood through neighbours within tol
-        qx, qy = joined.pop()
-        if math.hypot(qx - gx, qy - gy) >= reach:
-            sides.add(math.copysign(1.0, (gx - px) * (qy - py) - (gy - py) * (qx - px)))
-            if len(sides) == 2:
-                return True
+    while front:  # a flood from the stop through the points within tol of one already joined
+        qx, qy = front.pop()
         near = [r for r in rest if math.hypot(r[0] - qx, r[1] - qy) <= tol]
+        if not near:
+            continue
         rest = [r for r in rest if math.hypot(r[0] - qx, r[1] - qy) > tol]
-        joined += near
+        for rx, ry in near:
+            if math.hypot(rx - gx, ry - gy) >= reach:
+                sides.add(math.copysign(1.0, (gx - px) * (ry - py) - (gy - py) * (rx - px)))
+        if len(sides) == 2:
+            return True
+        front += near
     return False
 
 

@@ -3,6 +3,7 @@ gaps F0, 8.1.2-8.1.4), the expansion it asks for, and the drive's outcome it is 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from swarmphys.algorithms.placement import Drive
@@ -36,17 +37,22 @@ Item = EdgeItem | GapItem
 
 @dataclass(frozen=True)
 class Trace:
-    """What a driver's odometry tells of its drive, from where it started (its slot): where it
+    """What a driver's odometry tells of its drive, in the robot's own odometric frame: where it
     stopped and the goal it aimed at; for a wall-following drive also where it pressed on the wall
     it followed (a point every R, and where it turned round) and the most that wall turned away
     from it (rad: the convex corner of a door frame or a pillar; a room's inner corners turn
-    toward it). In the robot's own odometric frame (`Deployment.trace`)."""
+    toward it). Made by `Deployment.trace`."""
 
     robot: int
     stop: Vector
     aim: Vector
     track: tuple[Vector, ...] = ()
     turned: float = 0.0
+
+    @property
+    def distance(self) -> float:
+        """How far from the goal it aimed at the drive stopped."""
+        return math.hypot(self.aim[0] - self.stop[0], self.aim[1] - self.stop[1])
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,6 @@ slot it made (`Placed`)."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from swarmphys.algorithms.coverage import Expansion, Outcome
@@ -46,8 +45,4 @@ def also_goals(exp: Expansion, driver: int, origin: Point) -> tuple[tuple[Point,
     of its odometric frame (`Deployment.origin`), each with the distance from it at which a wall
     stopped that item's first drive: odometry of the same robot only."""
     ox, oy = origin
-    return tuple(
-        ((ox + t.aim[0], oy + t.aim[1]), math.hypot(t.aim[0] - t.stop[0], t.aim[1] - t.stop[1]))
-        for t in exp.also
-        if t.robot == driver
-    )
+    return tuple(((ox + t.aim[0], oy + t.aim[1]), t.distance) for t in exp.also if t.robot == driver)
