@@ -47,20 +47,28 @@ def _ends(axis: np.ndarray) -> np.ndarray:
     p = np.pad(axis, 1)
     rows, cols = axis.shape
     ring = [p[1 + di : 1 + di + rows, 1 + dj : 1 + dj + cols] for di, dj in _AROUND]
-    degree = np.sum(ring, axis=0)
-    runs = np.sum([ring[k] & ~ring[k - 1] for k in range(8)], axis=0)  # groups of neighbours
+    degree = np.zeros(axis.shape, dtype=np.uint8)
+    runs = np.zeros(axis.shape, dtype=np.uint8)  # groups of neighbours
+    for k in range(8):
+        degree += ring[k]
+        runs += ring[k] & ~ring[k - 1]
     return axis & (degree <= 2) & (runs <= 1)
 
 
 def _prune(axis: np.ndarray, rounds: int) -> np.ndarray:
     """The axis with `rounds` cells taken off every free end, one layer a round: each branch
-    that ends loses that many cells, a closed loop none."""
+    that ends loses that many cells, a closed loop none. (Worked on the axis's bounding box:
+    cells outside it have no axis neighbour.)"""
     out = axis.copy()
+    rows, cols = np.nonzero(axis)
+    if not len(rows):
+        return out
+    box = out[rows.min() : rows.max() + 1, cols.min() : cols.max() + 1]  # a view into out
     for _ in range(rounds):
-        ends = _ends(out)
+        ends = _ends(box)
         if not ends.any():
             break
-        out &= ~ends
+        box &= ~ends
     return out
 
 

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import pymunk
 
+from swarmphys.world.near import Near
+
 __all__ = ["DT", "ROBOT", "WALL", "TouchEvent", "World", "sensor_index"]
 
 Point = tuple[float, float]
@@ -25,6 +27,10 @@ DT = 1.0 / 30.0  # simulated seconds per physics step (the default of every run)
 _WALLS_ONLY = pymunk.ShapeFilter(mask=WALL)
 _ROBOTS_ONLY = pymunk.ShapeFilter(mask=ROBOT | BASE)
 _ANYTHING = pymunk.ShapeFilter(mask=_ALL)
+# (R) how far round a robot its one proximity query of a step reaches: the widest touch query a
+# wall follower makes (its wall normal, WALL_REACH = 0.5 R beyond contact) and the sweep of a step
+# at wall-following speed both lie within it.
+_NEAR = 1.5
 
 
 @dataclass(frozen=True)
@@ -92,6 +98,10 @@ class World:
         # every touch event of the run, kept when a caller asks for the record (trajectories)
         self.touch_log: list[TouchEvent] | None = None
         self._pressed: dict[int, TouchEvent] = {}
+        # the last proximity query of each robot, by (position, filter), until anything moves
+        self._near: dict[int, Near] = {}
+        self._filters: dict[int, pymunk.ShapeFilter] = {}  # each robot's (pymunk rebuilds it per read)
+        self._near_reach = _NEAR * self.radius
         space.on_collision(ROBOT, WALL, begin=self._on_robot_wall)
         space.on_collision(ROBOT, ROBOT, begin=self._on_robot_robot)
 
@@ -103,26 +113,32 @@ class World:
             raise KeyError(f"robot {rid} already exists")
         shape.collision_type = ROBOT
         # group = rid: a robot's own queries never see its own shape
-        shape.filter = pymunk.ShapeFilter(group=rid, categories=BASE if base else ROBOT, mask=_ALL)
+        shape.filter = self._filters[rid] = pymunk.ShapeFilter(
+            group=rid, categories=BASE if base else ROBOT, mask=_ALL
+        )
         shape.robot_id = rid
         self.space.add(body, shape)
         self._bodies[rid] = body
+        self._near.clear()
 
     def set_passes_bases(self, rid: int, passes: bool) -> None:
         """While True the robot does not collide with base-station robots (it is leaving one)."""
         for shape in self._bodies[rid].shapes:
             f = shape.filter
-            shape.filter = pymunk.ShapeFilter(
+            shape.filter = self._filters[rid] = pymunk.ShapeFilter(
                 group=f.group, categories=f.categories, mask=(WALL | ROBOT) if passes else _ALL
             )
 
     def remove_robot(self, rid: int) -> None:
         body = self._bodies.pop(rid)
         self.space.remove(body, *body.shapes)
+        del self._filters[rid]
+        self._near.clear()
 
     def set_driven(self, rid: int, driven: bool) -> None:
         """Make a robot DYNAMIC (it can be driven and is stopped by walls) or park it STATIC."""
         body = self._bodies[rid]
+        self._near.clear()
         if driven and body.body_type != pymunk.Body.DYNAMIC:
             body.body_type = pymunk.Body.DYNAMIC
         elif not driven and body.body_type != pymunk.Body.STATIC:
@@ -181,12 +197,15 @@ class World:
         return (dx / length, dy / length) if length > 0 else (0.0, 0.0)
 
     def _slide(
-        self, rid: int, body: pymunk.Body, touching: list, vx: float, vy: float
+        self,
+        rid: int,
+        body: pymunk.Body,
+        normals: list[tuple[pymunk.Shape, tuple[float, float]]],
+        vx: float,
+        vy: float,
     ) -> tuple[float, float]:
-        """Remove the velocity components pushing into the shapes the body touches (a corner
-        of two walls can take a few passes; wedged, it stops)."""
-        p = body.position
-        normals = [(info.shape, self._away(info.shape, p)) for info in touching]
+        """Remove the velocity components pushing into the shapes the body touches (each with
+        its normal; a corner of two walls can take a few passes; wedged, it stops)."""
         for _ in range(3):
             pushing = [(sh, n) for sh, n in normals if n[0] * vx + n[1] * vy < -1e-12]
             if not pushing:
@@ -197,18 +216,46 @@ class World:
                 vx, vy = vx - dot * n[0], vy - dot * n[1]
         return (0.0, 0.0)
 
+    def _around(self, rid: int, reach: float = 0.0) -> Near:
+        """The walls and bodies round rid where it stands (_NEAR R, or `reach` if farther):
+        the one proximity query of a step, kept until anything moves."""
+        body = self._bodies[rid]
+        p = body.position
+        flt = self._filters[rid]
+        if reach > self._near_reach:  # wider than any step's tests: a query of its own
+            return Near((p.x, p.y, flt), p, reach, self.space.point_query(p, reach, flt), self._away)
+        key = (p.x, p.y, flt)
+        near = self._near.get(rid)
+        if near is None or near.key != key:
+            hits = self.space.point_query(p, self._near_reach, flt)
+            near = self._near[rid] = Near(key, p, self._near_reach, hits, self._away)
+        return near
+
+    def _walls_near(self, rid: int, margin: float) -> tuple[Near, list[int]]:
+        """The walls within margin * R of contact with rid, in query order."""
+        reach = self.radius * (1.0 + margin)
+        near = self._around(rid, reach)
+        return near, near.within(reach, WALL)
+
     def _swept(self, rid: int, body: pymunk.Body, vx: float, vy: float) -> tuple[float, float]:
         """Cut (vx, vy) so that this step ends outside every wall and body: first drop the part
-        pushing into what it already touches (it slides), then stop at the first new contact."""
-        shape = next(iter(body.shapes))
-        flt = shape.filter
-        p = body.position
-        touching = self.space.point_query(p, self._contact_distance, flt)
+        pushing into what it already touches (it slides), then stop at the first new contact.
+        The swept query runs only when something it does not already touch lies within the
+        step's reach (a shape the sweep meets is closer to its start than radius + length)."""
+        flt = self._filters[rid]
+        near = self._around(rid)
+        p = near.p
+        contact = self._contact_distance
+        touching = near.within(contact)
         if touching:
-            vx, vy = self._slide(rid, body, touching, vx, vy)
+            normals = [(near.hits[k].shape, near.normal(k)) for k in touching]
+            vx, vy = self._slide(rid, body, normals, vx, vy)
         end = (p.x + vx * self.dt, p.y + vy * self.dt)
         if end == (p.x, p.y):
             return (0.0, 0.0)
+        reach = self._sweep_radius + math.hypot(vx, vy) * self.dt + 1e-6 * self.radius
+        if reach <= near.reach and all(h.distance < contact or h.distance >= reach for h in near.hits):
+            return (vx, vy)  # nothing new within reach, and what it touches it slides along
         if touching:  # the first hit may be what it slides along: look past it
             hits = self.space.segment_query(p, end, self._sweep_radius, flt)
         else:
@@ -228,6 +275,7 @@ class World:
         body = self._bodies[rid]
         body.angle = angle
         self.space.reindex_shapes_for_body(body)
+        self._near.clear()
 
     # -- state ----------------------------------------------------------------------------
     def position(self, rid: int) -> Point:
@@ -243,6 +291,7 @@ class World:
 
     def body(self, rid: int) -> pymunk.Body:
         """The pymunk body of robot rid (its body type says whether it is driven or parked)."""
+        self._near.clear()  # the caller may move it
         return self._bodies[rid]
 
     def has_robot(self, rid: int) -> bool:
@@ -253,6 +302,7 @@ class World:
 
     # -- stepping and touch ---------------------------------------------------------------
     def step(self) -> None:
+        self._near.clear()
         self.space.step(self.dt)
         self.time += self.dt
         self.steps += 1
@@ -309,13 +359,13 @@ class World:
     def gap(self, rid: int, p: Point, reach: float, ignore: frozenset[int] = frozenset()) -> float:
         """The free distance robot rid's body would have at p to the nearest wall or other robot
         not in `ignore` (`reach` when nothing is that near; negative when it would overlap)."""
-        shape = next(iter(self._bodies[rid].shapes))
+        flt = self._filters[rid]
         if not ignore:
-            info = self.space.point_query_nearest(p, reach + self.radius, shape.filter)
+            info = self.space.point_query_nearest(p, reach + self.radius, flt)
             return reach if info is None else min(reach, info.distance - self.radius)
         near = [
             h.distance
-            for h in self.space.point_query(p, reach + self.radius, shape.filter)
+            for h in self.space.point_query(p, reach + self.radius, flt)
             if not (h.shape.collision_type == ROBOT and h.shape.robot_id in ignore)
         ]
         return min([reach, *(d - self.radius for d in near)])
@@ -336,18 +386,17 @@ class World:
         """Could robot rid's disc sweep straight from a to b without touching a wall or a body?
         With `graze` (times R) it may come that much closer: a robot that slid along a wall stands
         at the sweep's distance from it, and a sweep from there meets it at once, even away."""
-        flt = next(iter(self._bodies[rid].shapes)).filter
+        flt = self._filters[rid]
         radius = self._sweep_radius - graze * self.radius
         return self.space.segment_query_first(a, b, radius, flt) is None
 
     def squeezed(self, rid: int, margin: float = 0.05) -> bool:
         """Does rid touch walls on opposite sides (normals more than 120 deg apart)? Then it is in
         a neck about a diameter wide, which the slop lets a body enter but not leave."""
-        p = self._bodies[rid].position
-        ns = [
-            self._away(h.shape, p)
-            for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY)
-        ]
+        near, walls = self._walls_near(rid, margin)
+        if len(walls) < 2:
+            return False
+        ns = [near.normal(k) for k in walls]
         return any(a[0] * b[0] + a[1] * b[1] < -0.5 for k, a in enumerate(ns) for b in ns[k + 1 :])
 
     def move_back(self, rid: int, p: Point) -> None:
@@ -356,15 +405,16 @@ class World:
         body.position = p
         body.velocity = (0.0, 0.0)
         self.space.reindex_shapes_for_body(body)
+        self._near.clear()
 
     def wall_normal(self, rid: int, margin: float = 0.05) -> tuple[float, float] | None:
         """Unit vector away from the walls rid touches (within margin * R of contact), the sum of
         the normals at each touched segment's nearest point; None when it touches none (what a
         ring of touch sensors tells a robot following a wall, 7.2.3)."""
-        p = self._bodies[rid].position
+        near, walls = self._walls_near(rid, margin)
         nx = ny = 0.0
-        for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY):
-            n = self._away(h.shape, p)
+        for k in walls:
+            n = near.normal(k)
             nx, ny = nx + n[0], ny + n[1]
         length = math.hypot(nx, ny)
         return (nx / length, ny / length) if length > 1e-12 else None
@@ -372,8 +422,9 @@ class World:
     def touching_walls(self, rid: int, margin: float = 0.05) -> list[TouchEvent]:
         """Touch sensors of rid resting on a wall (within margin * R of contact)."""
         body = self._bodies[rid]
-        p = body.position
+        near, walls = self._walls_near(rid, margin)
+        p = near.p
         return [
             self._event(rid, body, h.point.x - p.x, h.point.y - p.y, h.shape)
-            for h in self.space.point_query(p, self.radius * (1.0 + margin), _WALLS_ONLY)
+            for h in (near.hits[k] for k in walls)
         ]

@@ -39,7 +39,11 @@ def passability_faults(before: np.ndarray, after: np.ndarray, min_cells: float) 
     l0, big0 = _components(before, min_cells)
     l1, big1 = _components(after, min_cells)
     both = (l0 > 0) & (l1 > 0)
-    pairs = np.unique(np.column_stack([l0[both], l1[both]]), axis=0) if both.any() else np.zeros((0, 2), int)
+    # the (region before, region after) pairs that overlap, in (before, after) order: one key
+    # per pair, as a row-wise unique of the two labels is a slow sort
+    width = int(l1.max()) + 1
+    keys = np.unique(l0[both].astype(np.int64) * width + l1[both])
+    pairs = np.column_stack([keys // width, keys % width])
     to1: dict[int, set[int]] = {}
     to0: dict[int, set[int]] = {}
     for a, b in pairs.tolist():

@@ -10,14 +10,13 @@ vertices around the faults are pinned too and the simplification runs again.
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
 import shapely
 from scipy import ndimage
 from scipy.spatial import cKDTree
-from shapely.geometry import LineString, MultiLineString, Polygon
+from shapely.geometry import Polygon
 
 from swarmphys.analysis.cells import rasterise
 from swarmphys.scenario.maps.passability import EIGHT, passability_faults
@@ -80,30 +79,43 @@ def _necks(skel: np.ndarray, clear: np.ndarray, lo: float, hi: float = math.inf)
     return np.argwhere(neck)
 
 
-def _simplify(rings: list[np.ndarray], pinned: list[np.ndarray], tol: float) -> Polygon:
-    """Douglas-Peucker (topology preserving, over all rings at once) that keeps pinned vertices."""
-    chains: list[LineString] = []
-    owners: list[int] = []
+def _chains(rings: list[np.ndarray], pinned: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every ring cut at its pinned vertices into chains (a ring with none is one closed chain):
+    the chains' points, which chain each point is on, and which ring each chain is of."""
+    points, chain_of, owners = [], [], []
+    chains = 0
     for k, (ring, pin) in enumerate(zip(rings, pinned, strict=True)):
         idx = np.flatnonzero(pin)
-        if idx.size == 0:
-            chains.append(LineString(np.vstack([ring, ring[:1]])))
-            owners.append(k)
-            continue
-        rolled = np.roll(ring, -idx[0], axis=0)
-        cuts = [*(idx - idx[0]).tolist(), len(ring)]
-        closed = np.vstack([rolled, rolled[:1]])
-        for a, b in itertools.pairwise(cuts):
-            chains.append(LineString(closed[a : b + 1]))
-            owners.append(k)
-    simple = shapely.simplify(MultiLineString(chains), tol, preserve_topology=True)
-    parts = [np.asarray(g.coords) for g in shapely.get_parts(simple)]
-    if len(parts) != len(chains):  # pragma: no cover - GEOS keeps one part per input line
+        start = int(idx[0]) if idx.size else 0
+        closed = np.roll(ring, -start, axis=0)
+        closed = np.vstack([closed, closed[:1]])
+        cuts = np.append(idx - start, len(ring)) if idx.size else np.array([0, len(ring)])
+        lengths = np.diff(cuts) + 1  # each chain runs from its cut to the next, both included
+        first = np.repeat(cuts[:-1], lengths)
+        step = np.arange(lengths.sum()) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+        points.append(closed[first + step])
+        chain_of.append(chains + np.repeat(np.arange(len(lengths)), lengths))
+        owners.append(np.full(len(lengths), k))
+        chains += len(lengths)
+    return np.vstack(points), np.concatenate(chain_of), np.concatenate(owners)
+
+
+def _simplify(rings: list[np.ndarray], pinned: list[np.ndarray], tol: float) -> Polygon:
+    """Douglas-Peucker (topology preserving, over all rings at once) that keeps pinned vertices:
+    the rings are cut at them into chains, whose ends the simplification never moves."""
+    points, chain_of, owners = _chains(rings, pinned)
+    lines = np.asarray(shapely.linestrings(points, indices=chain_of), dtype=object)  # one per chain
+    simple = shapely.simplify(shapely.multilinestrings(lines), tol, preserve_topology=True)
+    parts = shapely.get_parts(simple)
+    if len(parts) != len(lines):  # pragma: no cover - GEOS keeps one part per input line
         raise RuntimeError("simplification changed the number of chains")
-    rebuilt: list[list[np.ndarray]] = [[] for _ in rings]
-    for owner, coords in zip(owners, parts, strict=True):
-        rebuilt[owner].append(coords[:-1])
-    shells = [_drop_collinear(np.vstack(p)) for p in rebuilt]
+    counts = shapely.get_num_coordinates(parts)
+    coords = shapely.get_coordinates(parts)
+    last = np.zeros(len(coords), dtype=bool)
+    last[np.cumsum(counts) - 1] = True  # a chain's last point is the next chain's first
+    per_ring = np.bincount(np.repeat(owners, counts - 1), minlength=len(rings))
+    kept = np.split(coords[~last], np.cumsum(per_ring)[:-1])
+    shells = [_drop_collinear(ring) for ring in kept]
     outer, holes = shells[0], [h for h in shells[1:] if len(h) >= 3]
     return Polygon(outer, holes)
 
