@@ -151,7 +151,11 @@ class WallIndex:
         for s in range(0, len(p), _LINES):
             pc, qc = p[s : s + _LINES], q[s : s + _LINES]
             lo, hi = np.minimum(pc, qc) - self.margin, np.maximum(pc, qc) + self.margin
-            line, wall = self.tree.query(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
+            # a box of finite corners divides nothing, but GEOS can leave a spurious
+            # divide-by-zero flag, which numpy reports as a warning: ignored here alone
+            with np.errstate(divide="ignore"):
+                boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+            line, wall = self.tree.query(boxes)
             sight = [np.ascontiguousarray(c).take(line) for c in (pc[:, 0], pc[:, 1], qc[:, 0], qc[:, 1])]
             hit = _crosses(*sight, *(c.take(wall) for c in self.ends))
             out[s + line[hit]] = True
