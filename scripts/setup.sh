@@ -30,4 +30,14 @@ if [ ! -f "$STAMP" ] || [ "$ROOT/pyproject.toml" -nt "$STAMP" ]; then
   fi
   touch "$STAMP"
 fi
+# Byte-compile what is installed, once per installation: uv writes no .pyc files, and where
+# PYTHONDONTWRITEBYTECODE is set no process caches them either, so every start (each test
+# worker, each CLI run, each sweep worker) would compile numpy, scipy, shapely and the rest
+# again, about 3 s a process on 2 cores.
+COMPILED="$ROOT/.venv/.swarmphys-compiled"
+if [ ! -f "$COMPILED" ] || [ "$STAMP" -nt "$COMPILED" ]; then
+  SITE="$("$ROOT/.venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+  "$ROOT/.venv/bin/python" -m compileall -q -j 0 "$SITE" "$ROOT/swarmphys" >/dev/null 2>&1 || true
+  touch "$COMPILED"
+fi
 export SDL_VIDEODRIVER="${SDL_VIDEODRIVER:-dummy}"
