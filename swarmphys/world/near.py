@@ -31,13 +31,13 @@ class Near:
     away: Callable[[pymunk.Shape, pymunk.Vec2d], Vector]  # the unit normal from a shape toward p
     _normals: dict[int, Vector] = field(default_factory=dict)
 
-    def within(self, distance: float, wall: int | None = None) -> list[int]:
-        """Indices of the hits closer than `distance` (only shapes of collision type `wall`)."""
+    def within(self, distance: float, kind: int | None = None) -> list[int]:
+        """Indices of the hits closer than `distance` (only shapes of collision type `kind`)."""
         assert distance <= self.reach, "a filter never reaches beyond its query"
         return [
             k
             for k, h in enumerate(self.hits)
-            if h.distance < distance and (wall is None or h.shape.collision_type == wall)
+            if h.distance < distance and (kind is None or h.shape.collision_type == kind)
         ]
 
     def normal(self, k: int) -> Vector:
