@@ -128,6 +128,7 @@ class World:
             shape.filter = self._filters[rid] = pymunk.ShapeFilter(
                 group=f.group, categories=f.categories, mask=(WALL | ROBOT) if passes else _ALL
             )
+        self._near.clear()  # what the base robots' queries see of it has changed
 
     def remove_robot(self, rid: int) -> None:
         body = self._bodies.pop(rid)
@@ -290,8 +291,8 @@ class World:
         return self._bodies[rid].angle
 
     def body(self, rid: int) -> pymunk.Body:
-        """The pymunk body of robot rid (its body type says whether it is driven or parked)."""
-        self._near.clear()  # the caller may move it
+        """The pymunk body of robot rid, to read (its type says whether it is driven or parked);
+        move a robot with `place`, which keeps the queries' index and cache up to date."""
         return self._bodies[rid]
 
     def has_robot(self, rid: int) -> bool:
@@ -401,9 +402,13 @@ class World:
 
     def move_back(self, rid: int, p: Point) -> None:
         """Put driven robot rid back where it stood a step ago (it backs off what it ran into)."""
+        self._bodies[rid].velocity = (0.0, 0.0)
+        self.place(rid, p)
+
+    def place(self, rid: int, p: Point) -> None:
+        """Put robot rid, parked or driven, at p by hand (not a drive: no touch events)."""
         body = self._bodies[rid]
         body.position = p
-        body.velocity = (0.0, 0.0)
         self.space.reindex_shapes_for_body(body)
         self._near.clear()
 

@@ -28,7 +28,7 @@ def test_a_cut_off_robot_stops_as_soon_as_it_sees_the_network() -> None:
     rid = ep.robot_at[slot]
     others = [ep.world.position(r) for s, r in ep.robot_at.items() if s != slot]
     x = max(p[0] for p in others) + BEYOND
-    ep.world.body(rid).position = (x, 0.5)
+    ep.world.place(rid, (x, 0.5))
     ep.slot_pos[slot] = (x, 0.5)
     phase.perception.observe([slot])
     assert phase.deployment.rejoin({})

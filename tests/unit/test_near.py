@@ -132,3 +132,26 @@ def test_the_query_is_made_again_after_a_body_is_put_back_or_appears() -> None:
     w.add_robot(3, *DiscRobot(R).build((-0.55, 0.0), 0.0))
     w.set_velocity(1, -0.1 / w.dt, 0.0)
     assert w.position(1)[0] + w.velocity(1)[0] * w.dt > -0.06
+
+
+def test_the_query_is_made_again_after_a_body_is_placed_by_hand() -> None:
+    """Mistake caught: a parked robot placed beside a driven one, unseen by its kept query."""
+    w = _pair()
+    w.place(2, (-0.55, 0.0))
+    assert _gap_after_a_short_step_left(w) > -0.01
+
+
+def test_the_query_is_made_again_when_a_robot_leaving_a_base_is_released() -> None:
+    """Mistake caught: a base robot's query kept from while a robot beside it still passed
+    through base robots; once that robot is released, the base robot must stop at it."""
+    w = World([], R)
+    w.add_robot(1, *DiscRobot(R).build((0.0, 0.0), 0.0), base=True)
+    w.add_robot(2, *DiscRobot(R).build((-0.55, 0.0), 0.0))
+    w.set_passes_bases(2, True)
+    w.set_driven(1, True)
+    w.set_velocity(1, 0.0, 0.0)  # its query: robot 2 passes through it, so it is not there
+    w.set_passes_bases(2, False)
+    w.set_velocity(1, -0.1 / w.dt, 0.0)
+    x1 = w.position(1)[0] + w.velocity(1)[0] * w.dt
+    assert x1 > -0.06  # stopped at robot 2's edge (0.05 away), not 0.1 on into it
+    assert w.pressed(1) is not None and w.pressed(1).other == 2

@@ -23,7 +23,7 @@ def test_a_robot_a_step_beyond_sight_rejoins_the_network() -> None:
     rid = ep.robot_at[slot]
     others = [ep.world.position(r) for s, r in ep.robot_at.items() if s != slot]
     x = max(p[0] for p in others) + 1.2 * 2.0
-    ep.world.body(rid).position = (x, 0.5)
+    ep.world.place(rid, (x, 0.5))
     ep.slot_pos[slot] = (x, 0.5)
     phase.perception.observe([slot])
     assert slot not in planner.hop
