@@ -60,3 +60,9 @@ def test_the_same_reach_has_no_faults() -> None:
     before[1:4, 0:3] = True  # touches the edge of the grid
     before[1:4, 6:9] = True
     assert not passability_faults(before, before.copy(), min_cells=1).any()
+
+
+def test_a_grid_with_no_cells_or_no_free_cell_has_no_faults() -> None:
+    """Catches a crash on a raster with nothing in it (no region to label, no pair to key)."""
+    assert not passability_faults(grid(0, 0), grid(0, 0), min_cells=1).any()
+    assert not passability_faults(grid(3, 4), grid(3, 4), min_cells=1).any()

@@ -41,7 +41,7 @@ def passability_faults(before: np.ndarray, after: np.ndarray, min_cells: float) 
     both = (l0 > 0) & (l1 > 0)
     # the (region before, region after) pairs that overlap, in (before, after) order: one key
     # per pair, as a row-wise unique of the two labels is a slow sort
-    width = int(l1.max()) + 1
+    width = int(l1.max(initial=0)) + 1  # (initial: an empty raster has no regions, no pairs)
     keys = np.unique(l0[both].astype(np.int64) * width + l1[both])
     pairs = np.column_stack([keys // width, keys % width])
     to1: dict[int, set[int]] = {}
