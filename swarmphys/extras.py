@@ -13,7 +13,7 @@ __all__ = ["EXTRAS", "MissingExtra", "require"]
 # extra -> the import names it provides (pyproject.toml's [project.optional-dependencies])
 EXTRAS: dict[str, tuple[str, ...]] = {
     "sweep": ("dask", "distributed", "pandas", "pyarrow", "matplotlib"),
-    "maps": ("skimage", "yaml"),
+    "maps": ("yaml",),
 }
 
 

@@ -55,3 +55,30 @@ def test_importing_the_package_or_running_the_cli_brings_no_optional_extra() -> 
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
+
+
+def test_a_run_that_leaves_space_unreached_needs_no_extra(tmp_path) -> None:
+    """Catches the runtime reaching for an extra's module at the end of a run: sim_009 leaves
+    unreached regions, whose outlines the figures and pictures need (scikit-image, a runtime
+    dependency); with every module of every extra hidden, the run still writes its state."""
+    import json
+    import subprocess
+    import sys
+
+    hidden = sorted({m for mods in extras.EXTRAS.values() for m in mods})
+    code = (
+        "import sys\n"
+        f"for m in {hidden!r}:\n"
+        "    sys.modules[m] = None  # import of m fails, as where the extra is not installed\n"
+        "from swarmphys.cli import main\n"
+        "sys.exit(main(sys.argv[1:]))\n"
+    )
+    state = tmp_path / "sim_009.json"
+    run = subprocess.run(
+        [sys.executable, "-c", code, "run", "sim_009", "--no-video", "--quiet", "--state", str(state)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode in (0, 1), run.stderr  # 1: below the coverage goal; 3 is a crash
+    assert json.loads(state.read_text())["metrics"]["unreached"], "no region unreached: nothing tested"
