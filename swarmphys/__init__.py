@@ -17,7 +17,7 @@ from swarmphys.snapshot import Snapshot
 from swarmphys.state import state_dict, write_state
 
 if TYPE_CHECKING:  # pragma: no cover
-    from swarmphys.sweeps.runner import sweep
+    from swarmphys.sweeps.runner import sweep as sweep  # typed; loaded by __getattr__
 
 __all__ = [
     "CoverageResult",
@@ -33,9 +33,8 @@ __all__ = [
     "run",
     "run_coverage",
     "state_dict",
-    "sweep",
     "write_state",
-]
+]  # `sweep` is left out: a star import must not need the sweep extra
 __version__ = "0.1.0"
 
 

@@ -146,10 +146,10 @@ def write_trajectories(traj: Trajectories, path: str | os.PathLike[str]) -> dict
             w.writerows(rows)
             write_atomic(out[name], buf.getvalue())
         return out
-    frames = traj.frames()
     from swarmphys.extras import require
 
     require("sweep", "a Parquet trajectories file")
+    frames = traj.frames()
     for name, target in out.items():
         write_atomic_with(target, functools.partial(frames[name].to_parquet, index=False))
     return out

@@ -83,6 +83,9 @@ class Grid:
 
 def read_grid(path: str | os.PathLike[str], free_thresh: float | None = None) -> Grid:
     """The grid of a map_server YAML file and its image (free_thresh overrides the YAML's)."""
+    from swarmphys.extras import require
+
+    require("maps", f"reading the ROS map {path}")
     import yaml
     from PIL import Image
 

@@ -82,3 +82,35 @@ def test_a_run_that_leaves_space_unreached_needs_no_extra(tmp_path) -> None:
     )
     assert run.returncode in (0, 1), run.stderr  # 1: below the coverage goal; 3 is a crash
     assert json.loads(state.read_text())["metrics"]["unreached"], "no region unreached: nothing tested"
+
+
+def test_the_map_readers_of_the_api_name_the_maps_extra(no_sweep_extra: None) -> None:
+    """Catches `load_map` / `read_grid` reaching `import yaml` unguarded: a bare
+    ModuleNotFoundError where the maps extra is missing."""
+    from swarmphys import load_map
+    from swarmphys.analysis.grid import read_grid
+
+    for read in (load_map, read_grid):
+        with pytest.raises(extras.MissingExtra, match=r"pip install 'swarmphys\[maps\]'"):
+            read("maps/gdc-3ne/3ne.yaml")
+
+
+def test_a_parquet_trajectories_file_is_refused_before_the_run(no_sweep_extra: None, tmp_path) -> None:
+    """Catches the Parquet writer's extra checked only after the whole run (its state and
+    PNG already written), under the wrong name."""
+    import swarmphys
+
+    state = tmp_path / "s.json"
+    with pytest.raises(extras.MissingExtra, match=r"Parquet trajectories file needs the 'sweep' extra"):
+        swarmphys.run("rect-25x20", state=state, trajectories=tmp_path / "t.parquet")
+    assert not state.exists()
+
+
+def test_a_star_import_needs_no_extra(no_sweep_extra: None) -> None:
+    """Catches `sweep` in `__all__`: `from swarmphys import *` then fails where the sweep extra
+    is missing."""
+    import swarmphys
+
+    names: dict[str, object] = {}
+    exec("from swarmphys import *", names)
+    assert set(swarmphys.__all__) <= set(names) and "run" in names

@@ -89,6 +89,9 @@ def _number(file: str, key: str, value: Any) -> float:
 
 def _yaml(path: Path) -> dict[str, Any]:
     """The YAML file as a mapping of known keys, the required ones present."""
+    from swarmphys.extras import require
+
+    require("maps", f"reading the ROS map {path}")
     import yaml
 
     file = str(path)
