@@ -24,12 +24,16 @@ FLOORS = ROOT / "tests" / "floors"
 REAL_MAPS = ("gdc-3ne", "aws-hospital", "ipa-apartment", "aws-bookstore")
 
 
-def _one(job: tuple[str, str, str]) -> str:
+def _one(job: tuple[str, str, str]) -> tuple[bool, str]:
+    """Write one state file; (False, why) for a run that failed, so the others still run."""
     import swarmphys
 
     src, rules, out = job
-    result = swarmphys.run(src, rules=rules, state=Path(out) / f"{Path(src).stem}-{rules}.json")
-    return f"{Path(src).stem} {rules} robots {result.metrics['robots']}"
+    try:
+        result = swarmphys.run(src, rules=rules, state=Path(out) / f"{Path(src).stem}-{rules}.json")
+    except Exception as exc:  # reported with the run's name; the exit status says so too
+        return False, f"{Path(src).stem} {rules} FAILED: {type(exc).__name__}: {exc}"
+    return True, f"{Path(src).stem} {rules} robots {result.metrics['robots']}"
 
 
 def _timeless(obj: Any) -> Any:
@@ -77,10 +81,14 @@ def main() -> int:
         if args.only is not None:
             names = [n for n in names if Path(n).stem in args.only or n in args.only]
         jobs = [(n, r, args.dir) for n in names for r in ("swarmphys", "thesis")]
+        failed = 0
         with ProcessPoolExecutor(args.jobs) as ex:
-            for line in ex.map(_one, jobs):
+            for ok, line in ex.map(_one, jobs):
                 print(line, flush=True)
-        return 0
+                failed += not ok
+        if failed:
+            print(f"{failed} of {len(jobs)} runs failed: their state files are missing", file=sys.stderr)
+        return 1 if failed else 0
     bad = 0
     files = sorted(Path(args.b).glob("*.json"))
     for fb in files:
