@@ -44,7 +44,8 @@ def test_installed_extras_pass() -> None:
 def test_importing_the_package_or_running_the_cli_brings_no_optional_extra() -> None:
     """Catches an extra's module imported at the package's top (a `TYPE_CHECKING` guard lost,
     an eager import of the sweep): `import swarmphys` and `swarmphys run --help` must work with
-    the runtime alone, so neither may load pandas, Dask, pyarrow, matplotlib or scikit-image."""
+    the runtime alone, so neither may load pandas, Dask, pyarrow or matplotlib (nor scikit-image,
+    a runtime dependency imported only where a run's end or a map import needs it: it is slow)."""
     import subprocess
     import sys
 
