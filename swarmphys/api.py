@@ -18,7 +18,6 @@ from typing import Any
 
 import numpy as np
 
-from swarmphys.extras import require
 from swarmphys.phases.episode import Hooks
 from swarmphys.phases.results import DEFAULT_MIN_COVERAGE, CoverageResult
 from swarmphys.phases.run import run_scenario
@@ -100,8 +99,6 @@ def _check_outputs(**paths: str | os.PathLike[str] | None) -> None:
             why = f"{path}: unsupported video extension {Path(path).suffix!r} (use .mp4 or .gif)"
         if kind == "trajectories":
             why = why or check_path(path)
-            if why is None and Path(path).suffix.lower() == ".parquet":
-                require("sweep", "a Parquet trajectories file")  # before the run, not after it
         if why is not None:
             raise ValueError(f"{kind}: {why}")
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from swarmphys.extras import require
 from swarmphys.phases.results import CYCLE_COLUMNS, ROBOT_COLUMNS, TOUCH_COLUMNS, Trajectories
 from swarmphys.snapshot import Snapshot
 from swarmphys.state import write_atomic, write_atomic_with
@@ -117,13 +118,17 @@ def companion_paths(path: str | os.PathLike[str]) -> dict[str, Path]:
     }
 
 
-def check_path(path: str | os.PathLike[str]) -> str | None:
-    """Why `path` cannot take trajectories (its suffix, its folder), or None when it can."""
+def check_path(path: str | os.PathLike[str], what: str = "a Parquet trajectories file") -> str | None:
+    """Why `path` cannot take trajectories (its suffix, its folder), or None when it can; a
+    Parquet file where the sweep extra is missing raises MissingExtra (`what` names it), so
+    that every caller refuses it before anything runs."""
     p = Path(path)
     if p.suffix.lower() not in SUFFIXES:
         return f"a trajectories file ends in .csv or .parquet, not {p.suffix or 'nothing'!r}"
     if not p.parent.is_dir():
         return f"no such folder: {p.parent}"
+    if p.suffix.lower() == ".parquet":
+        require("sweep", what)
     return None
 
 
@@ -146,9 +151,6 @@ def write_trajectories(traj: Trajectories, path: str | os.PathLike[str]) -> dict
             w.writerows(rows)
             write_atomic(out[name], buf.getvalue())
         return out
-    from swarmphys.extras import require
-
-    require("sweep", "a Parquet trajectories file")
     frames = traj.frames()
     for name, target in out.items():
         write_atomic_with(target, functools.partial(frames[name].to_parquet, index=False))

@@ -30,7 +30,6 @@ from swarmphys.cli.options import (
 )
 from swarmphys.cli.subcommand import BadInput, Subcommand
 from swarmphys.cli.summary import summary_line
-from swarmphys.extras import require
 from swarmphys.phases.results import DEFAULT_MIN_COVERAGE
 from swarmphys.render.draw import speed_label
 from swarmphys.render.plan import FramePlan, fit_size
@@ -177,8 +176,7 @@ def _with_events(scn: Scenario, texts: list[str], law: str | None) -> Scenario:
 def _scenario(a: argparse.Namespace) -> Scenario:
     """The scenario the command line names, with its overrides and --event events."""
     overrides = coverage_overrides(a)
-    if is_map_file(a.scenario):
-        require("maps", f"reading the ROS map {a.scenario}")
+    if is_map_file(a.scenario):  # (load_map names the maps extra where it is missing)
         scn = load_map(a.scenario, **map_options(a), **overrides)
     else:
         given = [f for f in MAP_ONLY_OPTIONS if getattr(a, f) is not None]
@@ -200,11 +198,9 @@ def _handler(a: argparse.Namespace) -> int:
         writable("--state", Path(a.state))
     if a.trajectories:
         writable("--trajectories", Path(a.trajectories))
-        why = check_path(a.trajectories)
+        why = check_path(a.trajectories, what="--trajectories FILE.parquet")
         if why is not None:
             raise BadInput(f"--trajectories: {a.trajectories}: {why}")
-        if Path(a.trajectories).suffix.lower() == ".parquet":
-            require("sweep", "--trajectories FILE.parquet")
     driver = check_display("--view", "write a video instead with --out run.mp4") if a.view else None
     plan = None if a.every is not None or not (out or a.view or a.trajectories) else _plan(scn, a)
     every = a.every if plan is None else plan.stride

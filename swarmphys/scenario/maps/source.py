@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 from typing import Any
 
-from swarmphys.extras import require
 from swarmphys.scenario.load import load_scenario
 from swarmphys.scenario.maps.importer import load_map
 from swarmphys.scenario.maps.read import is_map_file
@@ -20,6 +19,5 @@ def load_any(source: str | os.PathLike[str] | Scenario, **overrides: Any) -> Sce
     if isinstance(source, Scenario):
         return source.with_overrides(**overrides)
     if is_map_file(source):
-        require("maps", f"reading the ROS map {source}")
         return load_map(source, **{k: v for k, v in overrides.items() if v is not None})
     return load_scenario(source, **overrides)
